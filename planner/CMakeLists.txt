@@ -1,0 +1,17 @@
+# The planner library: domain types, pallet beam search, metrics, checker.
+# It links neither gRPC nor Bullet.
+add_library(palletplan_planner
+  order.cc
+  plan_checker.cc
+  feature_maps.cc
+  pallet_planner.cc
+)
+add_library(palletplan::planner ALIAS palletplan_planner)
+target_include_directories(palletplan_planner PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(palletplan_planner PUBLIC absl::status absl::statusor Threads::Threads)
+
+foreach(dir truss sequence)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()

@@ -1,0 +1,85 @@
+// The pallet planner: nested beam search of Schuster et al., "Stable Stacking
+// for the Distributor's Pallet Packing Problem" (IROS 2010), §III.
+//
+// A global beam search over stack states (k_global), each state expanded by a
+// local search over drop maps (k_local best drops per case type and
+// orientation); the k sweep runs k = k_local = k_global = 1, 6, 11, ... up to
+// k_max and keeps the best plan by GlobalScore.
+//
+// Deterministic: the result depends only on the order and the params, never
+// on the thread count or timing, unless a stop (deadline / cancel) cuts the
+// sweep short; then the best plan found so far is returned with
+// Plan::stopped set.
+#pragma once
+
+#include <functional>
+
+#include "planner/order.h"
+#include "planner/plan.h"
+#include "planner/stop_token.h"
+
+namespace palletplan {
+
+struct BeamSearchParams {
+  // Grid of the pallet's top view, mm per cell (paper: 1 cm).
+  int resolution_mm = 10;
+  // Heights within this tolerance count as one level (paper: 1 cm).
+  int height_tolerance_mm = 10;
+  // The k sweep: k = 1, 1 + k_step, ... <= k_max (paper: k_max = 25, step 5).
+  int k_max = 25;
+  int k_step = 5;
+  // When > 0, run only this k (k_local = k_global = k), no sweep.
+  int k_fixed = 0;
+
+  // Weights of the five local criteria, §III-F (paper: all 1).
+  double w_base_supports = 1.0;
+  double w_sides_supported = 1.0;
+  double w_surface_support = 1.0;
+  double w_base_height = 1.0;
+  double w_volume = 1.0;
+  // A box below counts as a base support when it carries at least this share
+  // of the base (paper: 25 %). Normalisation divides by 4.
+  double base_support_min_fraction = 0.25;
+
+  // Global score, eq. (1): w_density * stack_density + avg_box_support / support_divisor.
+  double w_density = 1.0;
+  double support_divisor = 2.5;
+
+  // Statics margin: the base's support must reach at least this far past the
+  // centre of mass on each side, as a fraction of the box side (Bullet and
+  // reality are erratic at exactly 0.5 overhang). 0 = none.
+  double com_margin_fraction = 0.05;
+  // Minimum share of the base area that must rest on something (0..1).
+  double min_base_support_fraction = 0.0;
+
+  // Worker threads for the sweep (0 = hardware concurrency). Does not change
+  // the result.
+  int threads = 0;
+
+  // Optional hard constraint on drops (§III-C allows application-specific
+  // ones, e.g. robot-packability). Called with the boxes already placed (in
+  // placement order) and the candidate; false rejects the drop.
+  std::function<bool(const std::vector<Box>& placed, const Box& candidate)> drop_filter;
+};
+
+// Clips out-of-range values to sane ones (resolution >= 1, k_max >= 1, ...).
+BeamSearchParams SanitizeParams(BeamSearchParams p);
+
+// Progress of a running plan, for job watchers. Called from worker threads,
+// possibly concurrently; must be cheap and thread-safe.
+struct PlanProgress {
+  int k = 0;                // k of the run reporting
+  int iteration = 0;        // beam iteration (boxes placed on the best state)
+  int boxes_placed = 0;
+  double best_score = 0;    // best GlobalScore finished so far in the sweep
+  int runs_done = 0, runs_total = 0;
+};
+using ProgressFn = std::function<void(const PlanProgress&)>;
+
+// Plans `order`. Never fails on a valid Order: boxes that fit nowhere are
+// listed in Plan::unplaced with the reason. Stops within 100 ms of a request
+// on `stop` and returns the best plan so far, marked stopped.
+Plan PlanPallet(const Order& order, const BeamSearchParams& params = {}, StopToken stop = {},
+                const ProgressFn& progress = {});
+
+}  // namespace palletplan
