@@ -12,6 +12,50 @@
 
 namespace palletplan {
 
+// Robot models for the loading sequence (Pienkosz 2024; the sequencing itself
+// is in planner/sequence/loading_sequence.h, which documents each model).
+// Pallet sides in the plan frame: front = the +y side (y = width_mm), back =
+// y = 0; right = the +x side (x = length_mm), left = x = 0.
+enum class RobotModel {
+  kOneSided = 0,    // top, front and right of the box free (Theorem 1)
+  kMultiSided = 1,  // top and two adjacent sides free, any corner (Theorem 2)
+  kTopFront = 2,    // top and front only, may insert between boxes (H_Y, §4)
+};
+
+// Where the robot brings a box in from, as the sequencer found it free: a
+// corner value means the space above the box and toward both named sides is
+// free of boxes placed before it (either side may be used); kFront means the
+// space above it and in front of it (over its x extent) is free.
+enum class ApproachSide {
+  kUnknown = 0,  // not sequenced (or not robot-packable)
+  kFrontRight = 1,
+  kFrontLeft = 2,
+  kBackRight = 3,
+  kBackLeft = 4,
+  kFront = 5,
+};
+
+inline const char* RobotModelName(RobotModel m) {
+  switch (m) {
+    case RobotModel::kOneSided: return "ONE_SIDED";
+    case RobotModel::kMultiSided: return "MULTI_SIDED";
+    case RobotModel::kTopFront: return "TOP_FRONT";
+  }
+  return "ONE_SIDED";
+}
+
+inline const char* ApproachSideName(ApproachSide a) {
+  switch (a) {
+    case ApproachSide::kUnknown: return "UNKNOWN";
+    case ApproachSide::kFrontRight: return "FRONT_RIGHT";
+    case ApproachSide::kFrontLeft: return "FRONT_LEFT";
+    case ApproachSide::kBackRight: return "BACK_RIGHT";
+    case ApproachSide::kBackLeft: return "BACK_LEFT";
+    case ApproachSide::kFront: return "FRONT";
+  }
+  return "UNKNOWN";
+}
+
 struct Placement {
   int seq = 0;             // loading order, from 1; boxes under it come first
   int case_type = 0;       // index into Order::case_types
@@ -20,6 +64,9 @@ struct Placement {
   Side up = Side::kHeight; // which of the case's own sides points up
   bool turned = false;     // turned 90° about the vertical
   int64_t weight_g = 0;
+  // Side the robot brings the box in from in the loading order `seq`; set by
+  // ApplySequence (planner/sequence/loading_sequence.h).
+  ApproachSide approach = ApproachSide::kUnknown;
 };
 
 struct Unplaced {
@@ -48,6 +95,8 @@ struct Plan {
   // found until then.
   StopReason stopped = StopReason::kNone;
   int best_k = 0;  // k of the sweep that gave this plan
+  // Robot model the loading order (seq, Placement::approach) is for.
+  RobotModel robot = RobotModel::kOneSided;
 };
 
 }  // namespace palletplan
