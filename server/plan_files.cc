@@ -1,0 +1,118 @@
+#include "server/plan_files.h"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "absl/strings/str_cat.h"
+#include "google/protobuf/util/json_util.h"
+#include "planner/status.h"
+#include "server/convert.h"
+
+namespace palletplan {
+namespace {
+
+absl::StatusOr<std::string> ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    return absl::NotFoundError(absl::StrCat(path, ": cannot open: ", std::strerror(errno)));
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (in.bad()) return absl::DataLossError(absl::StrCat(path, ": read error"));
+  return buf.str();
+}
+
+// Prefixes the message of a non-OK status with "<path>: ".
+absl::Status InFile(const std::string& path, const absl::Status& s) {
+  if (s.ok()) return s;
+  return absl::Status(s.code(), absl::StrCat(path, ": ", s.message()));
+}
+
+}  // namespace
+
+absl::Status ParseJson(absl::string_view json, absl::string_view source,
+                       google::protobuf::Message* message) {
+  message->Clear();
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  const auto status = google::protobuf::util::JsonStringToMessage(
+      google::protobuf::StringPiece(json.data(), json.size()), message, options);
+  if (!status.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat(source, ": not a valid ",
+                                                   message->GetDescriptor()->full_name(),
+                                                   " (JSON): ", std::string(status.message())));
+  }
+  return absl::OkStatus();
+}
+
+std::string ToJson(const google::protobuf::Message& message, bool pretty) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.add_whitespace = pretty;
+  options.always_print_primitive_fields = true;
+  options.preserve_proto_field_names = true;
+  std::string out;
+  // Printing a well-formed message cannot fail.
+  (void)google::protobuf::util::MessageToJsonString(message, &out, options);
+  return out;
+}
+
+absl::Status ReadJsonFile(const std::string& path, google::protobuf::Message* message) {
+  ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
+  return ParseJson(text, path, message);
+}
+
+absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Message& message) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) {
+      return absl::PermissionDeniedError(
+          absl::StrCat(tmp, ": cannot create: ", std::strerror(errno)));
+    }
+    out << ToJson(message) << '\n';
+    out.flush();
+    if (!out) return absl::DataLossError(absl::StrCat(tmp, ": write error"));
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    return absl::PermissionDeniedError(
+        absl::StrCat(path, ": cannot write: ", std::strerror(err)));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path) {
+  v1::PlanPalletRequest request;
+  RETURN_IF_ERROR(ReadJsonFile(path, &request));
+  return request;
+}
+
+absl::StatusOr<RawOrder> ReadOrderFile(const std::string& path) {
+  ASSIGN_OR_RETURN(v1::PlanPalletRequest request, ReadPlanRequestFile(path));
+  return FromProto(request);
+}
+
+absl::StatusOr<Plan> ReadPlanFile(const std::string& path, const Order& order) {
+  v1::Plan plan;
+  RETURN_IF_ERROR(ReadJsonFile(path, &plan));
+  absl::StatusOr<Plan> out = FromProto(plan, order);
+  if (!out.ok()) return InFile(path, out.status());
+  return out;
+}
+
+absl::StatusOr<physics::StabilityReport> ReadPlanReport(const std::string& path) {
+  v1::Plan plan;
+  RETURN_IF_ERROR(ReadJsonFile(path, &plan));
+  return FromProto(plan.verification());
+}
+
+absl::Status WritePlanFile(const std::string& path, const Plan& plan,
+                           const physics::StabilityReport& report) {
+  return WriteJsonFile(path, ToProto(plan, report));
+}
+
+}  // namespace palletplan

@@ -1,0 +1,54 @@
+// Order and plan files: the canonical protobuf JSON of the API messages
+// (FORMATS.md), field names kept in snake_case. An order file is a
+// palletplan.v1.PlanPalletRequest, a plan file a palletplan.v1.Plan.
+//
+// Reading rejects unknown fields and malformed JSON with INVALID_ARGUMENT
+// naming the file; a file that cannot be opened is NOT_FOUND. Writing prints
+// every field (zeros included) so a file shows the whole shape.
+//
+// Thread safety: all functions are reentrant.
+#pragma once
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "google/protobuf/message.h"
+#include "palletplan/v1/pallet.pb.h"
+#include "physics/replay.h"
+#include "planner/order.h"
+#include "planner/plan.h"
+
+namespace palletplan {
+
+// Parses `json` into `message` (cleared first). `source` names the input in
+// errors (a file path, "stdin"). Unknown fields are an error.
+absl::Status ParseJson(absl::string_view json, absl::string_view source,
+                       google::protobuf::Message* message);
+// The canonical JSON of `message`, snake_case names, every primitive field
+// printed, indented when `pretty`.
+std::string ToJson(const google::protobuf::Message& message, bool pretty = true);
+
+// Whole-file forms of the above. WriteJsonFile writes a temporary file next to
+// `path` and renames it, so a reader never sees half a file.
+absl::Status ReadJsonFile(const std::string& path, google::protobuf::Message* message);
+absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Message& message);
+
+// An order file with its options.
+absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path);
+// An order file as raw input for BuildOrder (the options are not read).
+absl::StatusOr<RawOrder> ReadOrderFile(const std::string& path);
+
+// A plan file, against the validated order it was made for (see
+// FromProto(v1::Plan, Order) in server/convert.h for the rules). Errors name
+// the file and the field, e.g. "plan.json: placements[2].sku: unknown sku".
+absl::StatusOr<Plan> ReadPlanFile(const std::string& path, const Order& order);
+// The replay report stored in a plan file (NOT_RUN when it has none).
+absl::StatusOr<physics::StabilityReport> ReadPlanReport(const std::string& path);
+
+// Writes `plan` with `report` in the FORMATS.md plan shape.
+absl::Status WritePlanFile(const std::string& path, const Plan& plan,
+                           const physics::StabilityReport& report);
+
+}  // namespace palletplan

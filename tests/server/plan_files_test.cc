@@ -1,0 +1,192 @@
+// Order / plan JSON files (server/plan_files.h) against the FORMATS.md
+// examples copied into tests/data/server/.
+#include "server/plan_files.h"
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "gmock/gmock.h"
+#include "google/protobuf/util/message_differencer.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "server/convert.h"
+
+namespace palletplan {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::string kData = std::string(PALLETPLAN_TEST_DATA) + "/server/";
+
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() /
+          (std::string("palletplan_server_test_") + std::to_string(::getpid()) + "_" + name))
+      .string();
+}
+
+std::string WriteText(const std::string& name, const std::string& text) {
+  const std::string path = TempPath(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+nlohmann::json ReadJson(const std::string& path) {
+  std::ifstream in(path);
+  return nlohmann::json::parse(in);
+}
+
+TEST(PlanFiles, FormatsOrderExampleReads) {
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(kData + "formats_order.json");
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  EXPECT_EQ(raw->order_id, "s1-01");
+  EXPECT_EQ(raw->pallet.length_mm, 1200);
+  EXPECT_EQ(raw->pallet.max_load_weight_kg, 1000);
+  ASSERT_EQ(raw->items.size(), 1u);
+  EXPECT_EQ(raw->items[0].weight_kg, 8.5);
+  EXPECT_EQ(raw->items[0].quantity, 12);
+  EXPECT_EQ(raw->items[0].max_load_on_top_kg, 60);
+  ASSERT_EQ(raw->items[0].allowed_up.size(), 1u);
+  EXPECT_EQ(raw->items[0].allowed_up[0], Side::kHeight);
+  absl::StatusOr<Order> order = BuildOrder(*raw);
+  ASSERT_TRUE(order.ok()) << order.status();
+  EXPECT_EQ(order->case_types[0].weight_g, 8500);
+}
+
+TEST(PlanFiles, NistOrderReads) {
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(kData + "palDay1R1.json");
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  absl::StatusOr<Order> order = BuildOrder(*raw);
+  ASSERT_TRUE(order.ok()) << order.status();
+  EXPECT_EQ(order->total_boxes(), 54);
+}
+
+TEST(PlanFiles, FormatsOrderExampleRoundTripsKeyForKey) {
+  // Every key and value of the example survives read -> write (written files
+  // add the defaulted keys, e.g. "options").
+  absl::StatusOr<v1::PlanPalletRequest> req = ReadPlanRequestFile(kData + "formats_order.json");
+  ASSERT_TRUE(req.ok()) << req.status();
+  const std::string out = TempPath("order.json");
+  ASSERT_TRUE(WriteJsonFile(out, *req).ok());
+  const nlohmann::json original = ReadJson(kData + "formats_order.json");
+  const nlohmann::json written = ReadJson(out);
+  EXPECT_EQ(written["order_id"], original["order_id"]);
+  EXPECT_EQ(written["pallet"], original["pallet"]);
+  ASSERT_EQ(written["items"].size(), 1u);
+  for (const auto& [key, value] : original["items"][0].items()) {
+    EXPECT_EQ(written["items"][0][key], value) << key;
+  }
+  std::remove(out.c_str());
+}
+
+TEST(PlanFiles, FormatsPlanExampleReadsAgainstItsOrder) {
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(kData + "formats_order.json");
+  ASSERT_TRUE(raw.ok());
+  absl::StatusOr<Order> order = BuildOrder(*raw);
+  ASSERT_TRUE(order.ok());
+  absl::StatusOr<Plan> plan = ReadPlanFile(kData + "formats_plan.json", *order);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  ASSERT_EQ(plan->placements.size(), 1u);
+  const Placement& p = plan->placements[0];
+  EXPECT_EQ(p.seq, 1);
+  EXPECT_EQ(p.sku, "A");
+  EXPECT_EQ(p.box, (Box{0, 0, 0, 400, 300, 250}));
+  EXPECT_EQ(p.up, Side::kHeight);
+  EXPECT_FALSE(p.turned);
+  EXPECT_EQ(p.weight_g, 8500);
+  ASSERT_EQ(plan->unplaced.size(), 1u);
+  EXPECT_EQ(plan->unplaced[0].quantity, 2);
+  absl::StatusOr<physics::StabilityReport> report = ReadPlanReport(kData + "formats_plan.json");
+  ASSERT_TRUE(report.ok());
+  EXPECT_EQ(report->verdict, physics::Verdict::kStable);
+}
+
+TEST(PlanFiles, WrittenPlanHasTheFormatsShapeAndReadsBackIdentically) {
+  absl::StatusOr<Order> order = BuildOrder(*ReadOrderFile(kData + "formats_order.json"));
+  ASSERT_TRUE(order.ok());
+  absl::StatusOr<Plan> plan = ReadPlanFile(kData + "formats_plan.json", *order);
+  ASSERT_TRUE(plan.ok());
+  physics::StabilityReport report;
+  report.verdict = physics::Verdict::kStable;
+  report.transport.push_back({"+x", 0.4});
+  const std::string out = TempPath("plan.json");
+  ASSERT_TRUE(WritePlanFile(out, *plan, report).ok());
+
+  // The FORMATS.md keys, snake_case, numbers as JSON numbers, enums by name.
+  const nlohmann::json j = ReadJson(out);
+  const nlohmann::json original = ReadJson(kData + "formats_plan.json");
+  EXPECT_EQ(j["order_id"], "s1-01");
+  EXPECT_EQ(j["pallet"], original["pallet"]);
+  for (const auto& [key, value] : original["placements"][0].items()) {
+    EXPECT_EQ(j["placements"][0][key], value) << key;
+  }
+  EXPECT_TRUE(j["placements"][0]["seq"].is_number_integer());
+  EXPECT_EQ(j["unplaced"], original["unplaced"]);
+  EXPECT_EQ(j["verification"]["verdict"], "STABLE");
+  EXPECT_EQ(j["verification"]["transport"][0]["direction"], "+x");
+  for (const char* key : {"boxes_ordered", "boxes_stacked", "stack_density", "avg_box_support",
+                          "avg_face_contacts", "runtime_s"}) {
+    EXPECT_TRUE(j["metrics"].contains(key)) << key;
+    EXPECT_TRUE(j["metrics"][key].is_number()) << key;
+  }
+  EXPECT_EQ(j["metrics"]["boxes_ordered"], 12);
+
+  // File -> message -> file is the identity.
+  v1::Plan first, second;
+  ASSERT_TRUE(ReadJsonFile(out, &first).ok());
+  ASSERT_TRUE(WriteJsonFile(out, first).ok());
+  ASSERT_TRUE(ReadJsonFile(out, &second).ok());
+  EXPECT_TRUE(google::protobuf::util::MessageDifferencer::Equals(first, second));
+  std::remove(out.c_str());
+}
+
+TEST(PlanFiles, UnknownFieldIsRejectedNamingTheFile) {
+  const std::string path =
+      WriteText("unknown.json", R"({"order_id": "x", "pallet": {"length_mmm": 3}})");
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
+  ASSERT_FALSE(raw.ok());
+  EXPECT_EQ(raw.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(raw.status().message(), HasSubstr(path));
+  EXPECT_THAT(raw.status().message(), HasSubstr("length_mmm"));
+  std::remove(path.c_str());
+}
+
+TEST(PlanFiles, UnknownEnumNameIsRejected) {
+  const std::string path = WriteText(
+      "enum.json",
+      R"({"items": [{"sku": "A", "length_mm": 1, "allowed_up": ["SIDEWAYS"]}]})");
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
+  ASSERT_FALSE(raw.ok());
+  EXPECT_EQ(raw.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(raw.status().message(), HasSubstr(path));
+  std::remove(path.c_str());
+}
+
+TEST(PlanFiles, MalformedJsonAndMissingFile) {
+  const std::string path = WriteText("broken.json", R"({"order_id": )");
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
+  ASSERT_FALSE(raw.ok());
+  EXPECT_EQ(raw.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(raw.status().message(), HasSubstr(path));
+  std::remove(path.c_str());
+
+  absl::StatusOr<RawOrder> missing = ReadOrderFile(TempPath("does_not_exist.json"));
+  ASSERT_FALSE(missing.ok());
+  EXPECT_EQ(missing.status().code(), absl::StatusCode::kNotFound);
+}
+
+TEST(PlanFiles, PlanErrorsNameFileAndField) {
+  absl::StatusOr<Order> order = BuildOrder(*ReadOrderFile(kData + "formats_order.json"));
+  ASSERT_TRUE(order.ok());
+  const std::string path = WriteText(
+      "badsku.json",
+      R"({"placements": [{"seq": 1, "sku": "B", "size_x_mm": 400, "size_y_mm": 300, "size_z_mm": 250}]})");
+  absl::StatusOr<Plan> plan = ReadPlanFile(path, *order);
+  ASSERT_FALSE(plan.ok());
+  EXPECT_THAT(plan.status().message(), HasSubstr(path + ": placements[0].sku"));
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace palletplan
