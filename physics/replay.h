@@ -25,9 +25,35 @@ struct ReplayParams {
   // Fixed step in seconds; 0 = automatic (1/240 s, 1/480 s above 2 m).
   double time_step_s = 0;
   int solver_iterations = 20;
-  // Settling time after each box is added, and for the finished load.
+  // Settling time after each box is added, and for the finished load. These
+  // are the longest settles: a settle ends early once it has run its minimum
+  // (settle_min_per_box_s / final_settle_min_s) and every simulated box has
+  // been at rest (see rest_*) for rest_steps consecutive steps. A box that is
+  // tipping or sliding is never at rest, so it runs the whole time.
   double settle_per_box_s = 0.25;
   double final_settle_s = 2.0;
+  double settle_min_per_box_s = 0.025;
+  double final_settle_min_s = 0.25;
+  // At rest: every simulated box slower than these (mm/s, degrees/s).
+  double rest_linear_mm_s = 2.0;
+  double rest_angular_deg_s = 0.5;
+  int rest_steps = 3;
+  // Build speed-up: while box k settles, only box k, the boxes that carry it
+  // (transitively, down to the deck, from the planned geometry) and boxes not
+  // yet at rest are simulated; the other, settled boxes are frozen in place
+  // as static bodies. Everything is dynamic again for the final settle and the
+  // transport test. false = every box placed so far is simulated every step.
+  bool freeze_settled = true;
+  // After the first box moved past a threshold the build stops (no further
+  // boxes are added) and the boxes placed so far run the final settle, so the
+  // report shows what fell. true = end at once, at the first mover.
+  bool stop_at_first_move = false;
+  // A box faster than this (m/s) ends the replay as UNSTABLE (numerical
+  // blow-up; a box falling off a 3 m load reaches about 8 m/s).
+  double runaway_speed_m_s = 20.0;
+  // Pre-check: a box is supported when the top of the deck or of an earlier
+  // box lies at most this far below its base (and under part of its base).
+  double support_gap_mm = 2.0;
   // Verdict thresholds: a box that moved more than this, or turned more than
   // this, has moved; the load is UNSTABLE.
   double max_displacement_mm = 10.0;
@@ -37,8 +63,15 @@ struct ReplayParams {
   bool transport_test = true;
   double transport_max_g = 0.5;
   double transport_step_g = 0.05;
-  double transport_hold_s = 1.0;  // time each level is held
+  double transport_hold_s = 1.0;  // time each level is held (at most)
+  // A level is held once it has run this long and the load is at rest
+  // (rest_*); a load that is moving runs the whole transport_hold_s.
+  double transport_min_hold_s = 0.1;
 };
+
+// Checks the parameters: INVALID_ARGUMENT naming the field ("params.friction:
+// must be finite and >= 0, got nan") or OK.
+absl::Status ValidateParams(const ReplayParams& params);
 
 enum class Verdict { kNotRun, kStable, kUnstable };
 const char* VerdictName(Verdict v);  // "NOT_RUN", "STABLE", "UNSTABLE"
@@ -46,6 +79,9 @@ const char* VerdictName(Verdict v);  // "NOT_RUN", "STABLE", "UNSTABLE"
 struct BoxMotion {
   int index = 0;            // index in the input order (plan placement / body)
   std::string id;           // sku or part id
+  // Largest displacement of the centre from its planned position, and
+  // largest rotation from its planned orientation, seen during the build and
+  // the final settle (not the transport test).
   double displacement_mm = 0;
   double rotation_deg = 0;
   bool moved = false;       // past either threshold
@@ -55,6 +91,9 @@ struct BoxMotion {
 struct TransportResult {
   std::string direction;    // "+x", "-x", "+y", "-y"
   double held_g = 0;        // largest acceleration (in g) the load held
+  // What ended the ramp: the first box that moved at the next level, or that
+  // the maximum was held.
+  std::string reason;
 };
 
 struct StabilityReport {
@@ -64,10 +103,17 @@ struct StabilityReport {
   int first_moved_step = -1;       // at which simulation step
   double max_displacement_mm = 0;  // thresholds used
   double max_rotation_deg = 0;
-  double simulated_s = 0;
-  double wall_s = 0;
+  double simulated_s = 0;  // build + final settle (transport not included)
+  int steps = 0;           // simulation steps of build + final settle
+  double time_step_s = 0;  // step used
+  double transport_simulated_s = 0;  // all directions together
+  double wall_s = 0;       // whole call, transport included
   std::vector<BoxMotion> boxes;
-  std::vector<TransportResult> transport;  // empty when the test was off
+  // Empty when the test was off. Run only on a STABLE build, in a fresh
+  // world per direction (all boxes at their planned poses, settled under plain
+  // gravity first), so directions do not influence one another; an UNSTABLE
+  // load gets held_g = 0 in every direction.
+  std::vector<TransportResult> transport;
   StopReason stopped = StopReason::kNone;  // replay interrupted: verdict NOT_RUN
 };
 
@@ -83,12 +129,17 @@ struct Scene {
   std::vector<SceneBody> bodies;  // loading order
   // Envelope the bodies must start inside (pre-check), e.g. pallet x height;
   // for open bins with overhang, the caller widens it.
+  // An envelope with a zero extent means "no envelope check".
   Box envelope;
 };
 
 // Pre-checks (before a single step) reject with INVALID_ARGUMENT naming the
-// bodies: overlaps, outside the envelope, floating (nothing under any part of
-// the base), non-finite / non-positive / absurd sizes or masses.
+// bodies (index and id): overlaps (interiors intersect by > 0 mm), outside the
+// envelope, floating (nothing under any part of the base: no static and no
+// body EARLIER in the loading order within support_gap_mm below it), sizes
+// outside [5 mm, 100 m], masses not finite or outside [1 g, 100 t], and bad
+// parameters (ValidateParams). A box that rests on only a sliver of support
+// (a corner) passes the pre-checks; the simulation decides it.
 // During the run, a NaN transform or runaway velocity ends it as UNSTABLE
 // with the reason. A stop request ends it with verdict NOT_RUN, `stopped` set.
 absl::StatusOr<StabilityReport> ReplayScene(const Scene& scene, const ReplayParams& params,

@@ -1,0 +1,829 @@
+// Physics replay on Bullet 3.24 (single precision). The settings are those of
+// NOTES-DEPENDENCIES.md that gave right verdicts: friction sqrt(mu) per body,
+// friction anchors, fixed step 1/240 s (1/480 s above 2 m), 20 solver
+// iterations, two friction directions, no sleeping, restitution 0, rolling
+// and spinning friction 0, a static box as the deck, one fresh world per
+// run. Bullet objects are owned by World (RAII) and nothing else.
+#include "physics/replay.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <numeric>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "btBulletDynamicsCommon.h"
+#include "planner/status.h"
+
+namespace palletplan::physics {
+
+const char* VerdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kNotRun: return "NOT_RUN";
+    case Verdict::kStable: return "STABLE";
+    case Verdict::kUnstable: return "UNSTABLE";
+  }
+  return "NOT_RUN";
+}
+
+namespace {
+
+constexpr double kGravity = 9.81;          // m/s²
+constexpr double kMmToM = 1e-3;
+constexpr int64_t kMinBodySizeMm = 5;      // below this Bullet's contacts fail
+constexpr int64_t kMaxBodySizeMm = 100000;  // 100 m
+constexpr int64_t kMaxStaticSizeMm = 1000000;
+constexpr int64_t kMaxCoordinateMm = 1000000;  // 1 km from the origin
+constexpr double kMinMassKg = 1e-3;
+constexpr double kMaxMassKg = 1e5;
+constexpr int64_t kDeckThicknessMm = 100;
+constexpr double kTallLoadMm = 2000;  // above this the step halves
+constexpr int kStopPollEverySteps = 4;
+constexpr int kMaxProblemsListed = 12;
+// Collision margin: at most this, and at most a fifth of the smallest
+// half-extent (Bullet's default 4 cm would round off a 38 mm board).
+constexpr double kMaxMarginM = 0.004;
+
+btVector3 CentreM(const Box& b) {
+  return btVector3(static_cast<btScalar>((b.x + b.size_x / 2.0) * kMmToM),
+                   static_cast<btScalar>((b.y + b.size_y / 2.0) * kMmToM),
+                   static_cast<btScalar>((b.z + b.size_z / 2.0) * kMmToM));
+}
+
+btVector3 HalfExtentsM(const Box& b) {
+  return btVector3(static_cast<btScalar>(b.size_x * 0.5 * kMmToM),
+                   static_cast<btScalar>(b.size_y * 0.5 * kMmToM),
+                   static_cast<btScalar>(b.size_z * 0.5 * kMmToM));
+}
+
+bool Finite(const btVector3& v) {
+  return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+// Angle (radians) of a rotation given as a unit quaternion.
+double RotationAngle(const btQuaternion& q) {
+  const double xyz = std::sqrt(double(q.x()) * q.x() + double(q.y()) * q.y() +
+                               double(q.z()) * q.z());
+  return 2.0 * std::atan2(xyz, std::fabs(double(q.w())));
+}
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+// ---------------------------------------------------------------------------
+// World: owns one Bullet world and every object in it. Bodies are addressed by
+// the handle AddBody returned. Not copyable; not thread-safe (one per run).
+class World {
+ public:
+  World(const ReplayParams& params, double time_step_s)
+      : time_step_(static_cast<btScalar>(time_step_s)),
+        body_friction_(static_cast<btScalar>(std::sqrt(params.friction))),
+        config_(std::make_unique<btDefaultCollisionConfiguration>()),
+        dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
+        broadphase_(std::make_unique<btDbvtBroadphase>()),
+        solver_(std::make_unique<btSequentialImpulseConstraintSolver>()),
+        world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
+                                                         solver_.get(), config_.get())) {
+    world_->setGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
+    btContactSolverInfo& info = world_->getSolverInfo();
+    info.m_numIterations = params.solver_iterations;
+    info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
+    info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+  }
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  ~World() {
+    // Bodies leave the world before anything is deleted; the members then go
+    // in reverse order: entries (bodies, shapes), world, solver, ...
+    for (Entry& e : statics_) world_->removeRigidBody(e.body.get());
+    for (Entry& e : bodies_) {
+      if (e.in_world) world_->removeRigidBody(e.body.get());
+    }
+  }
+
+  void AddStatic(const Box& box_mm) {
+    Entry e = MakeEntry(box_mm, 0.0, btTransform(btQuaternion::getIdentity(), CentreM(box_mm)));
+    world_->addRigidBody(e.body.get());
+    e.in_world = true;
+    statics_.push_back(std::move(e));
+  }
+
+  // A dynamic box of `mass_kg` at `pose` (centre, orientation). Returns its
+  // handle (0, 1, ... in call order).
+  int AddBody(const Box& box_mm, double mass_kg, const btTransform& pose) {
+    Entry e = MakeEntry(box_mm, mass_kg, pose);
+    e.body->setActivationState(DISABLE_DEACTIVATION);
+    world_->addRigidBody(e.body.get());
+    e.in_world = true;
+    bodies_.push_back(std::move(e));
+    return static_cast<int>(bodies_.size()) - 1;
+  }
+
+  // Freezing turns a resting body into a static one where it stands (its
+  // velocity is dropped); thawing makes it dynamic again. Bullet needs the
+  // body out of the world while its mass and collision group change.
+  void SetFrozen(int h, bool frozen) {
+    Entry& e = bodies_[h];
+    if (!e.in_world || e.frozen == frozen) return;
+    btRigidBody* b = e.body.get();
+    world_->removeRigidBody(b);
+    b->setLinearVelocity(btVector3(0, 0, 0));
+    b->setAngularVelocity(btVector3(0, 0, 0));
+    b->clearForces();
+    if (frozen) {
+      b->setMassProps(0, btVector3(0, 0, 0));
+      b->setCollisionFlags(b->getCollisionFlags() | btCollisionObject::CF_STATIC_OBJECT);
+    } else {
+      b->setMassProps(static_cast<btScalar>(e.mass_kg), e.inertia);
+      b->setCollisionFlags(b->getCollisionFlags() & ~btCollisionObject::CF_STATIC_OBJECT);
+    }
+    b->updateInertiaTensor();
+    world_->addRigidBody(b);
+    b->forceActivationState(frozen ? ISLAND_SLEEPING : DISABLE_DEACTIVATION);
+    e.frozen = frozen;
+  }
+
+  void Remove(int h) {
+    Entry& e = bodies_[h];
+    if (!e.in_world) return;
+    world_->removeRigidBody(e.body.get());
+    e.in_world = false;
+  }
+
+  bool in_world(int h) const { return bodies_[h].in_world; }
+  bool frozen(int h) const { return bodies_[h].frozen; }
+  const btRigidBody& body(int h) const { return *bodies_[h].body; }
+
+  void SetGravity(const btVector3& g) { world_->setGravity(g); }
+
+  // One fixed step (maxSubSteps = 0: the step is taken as given).
+  void Step() { world_->stepSimulation(time_step_, 0, time_step_); }
+
+ private:
+  struct Entry {
+    std::unique_ptr<btBoxShape> shape;
+    std::unique_ptr<btRigidBody> body;
+    double mass_kg = 0;
+    btVector3 inertia{0, 0, 0};
+    bool in_world = false;
+    bool frozen = false;
+  };
+
+  Entry MakeEntry(const Box& box_mm, double mass_kg, const btTransform& pose) const {
+    Entry e;
+    const btVector3 half = HalfExtentsM(box_mm);
+    e.shape = std::make_unique<btBoxShape>(half);
+    const btScalar min_half = std::min(half.x(), std::min(half.y(), half.z()));
+    e.shape->setMargin(std::min(static_cast<btScalar>(kMaxMarginM), min_half * 0.2f));
+    e.mass_kg = mass_kg;
+    if (mass_kg > 0) e.shape->calculateLocalInertia(static_cast<btScalar>(mass_kg), e.inertia);
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(mass_kg), nullptr,
+                                                  e.shape.get(), e.inertia);
+    info.m_startWorldTransform = pose;
+    info.m_friction = body_friction_;
+    info.m_restitution = 0;
+    info.m_rollingFriction = 0;
+    info.m_spinningFriction = 0;
+    info.m_linearDamping = 0;
+    info.m_angularDamping = 0;
+    e.body = std::make_unique<btRigidBody>(info);
+    e.body->setCollisionFlags(e.body->getCollisionFlags() |
+                              btCollisionObject::CF_HAS_FRICTION_ANCHOR);
+    return e;
+  }
+
+  const btScalar time_step_;
+  const btScalar body_friction_;
+  // Declaration order = construction order; destruction runs backwards, so
+  // the entries (bodies) go first, then the world, then its helpers.
+  std::unique_ptr<btDefaultCollisionConfiguration> config_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btDbvtBroadphase> broadphase_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
+  std::unique_ptr<btDiscreteDynamicsWorld> world_;
+  std::vector<Entry> statics_;
+  std::vector<Entry> bodies_;
+};
+
+// ---------------------------------------------------------------------------
+// The scene with the names the report uses: body i of the scene is reported as
+// box report_index[i].
+struct Input {
+  const Scene& scene;
+  std::vector<int> report_index;
+  std::string Name(int i) const {
+    return absl::StrFormat("box %d '%s'", report_index[i], scene.bodies[i].id);
+  }
+};
+
+int StepsFor(double seconds, double dt) {
+  if (seconds <= 0) return 0;
+  return std::max(1, static_cast<int>(std::ceil(seconds / dt - 1e-9)));
+}
+
+// What a settle ended with.
+struct SettleOutcome {
+  bool stopped = false;      // stop token fired
+  bool blown_up = false;     // NaN transform or runaway velocity
+  std::string blowup_reason;
+  int first_mover = -1;      // body that passed a threshold in this settle
+  bool at_rest = false;      // ended because everything was at rest
+};
+
+// A world with the scene's statics and the bookkeeping of one run: which
+// bodies are in it, their reference poses, how far they moved.
+class Simulation {
+ public:
+  Simulation(const Input& in, const ReplayParams& p, double dt, StopToken stop)
+      : in_(in),
+        p_(p),
+        dt_(dt),
+        stop_(std::move(stop)),
+        world_(p, dt),
+        n_(static_cast<int>(in.scene.bodies.size())),
+        handle_(n_, -1),
+        gone_(n_, false),
+        moving_(n_, false),
+        reference_(n_),
+        max_disp_mm_(n_, 0.0),
+        max_rot_deg_(n_, 0.0),
+        moved_(n_, false) {
+    int64_t lowest = 0;
+    bool first = true;
+    for (const Box& s : in.scene.statics) {
+      world_.AddStatic(s);
+      lowest = first ? s.z : std::min(lowest, s.z);
+      first = false;
+    }
+    for (const SceneBody& b : in.scene.bodies) {
+      lowest = first ? b.box.z : std::min(lowest, b.box.z);
+      first = false;
+    }
+    out_of_world_z_m_ = lowest * kMmToM - 0.5;
+    for (int i = 0; i < n_; ++i) {
+      reference_[i] = btTransform(btQuaternion::getIdentity(), CentreM(in.scene.bodies[i].box));
+    }
+  }
+
+  // Adds body i, dynamic, at its planned pose.
+  void Add(int i) {
+    const SceneBody& b = in_.scene.bodies[i];
+    handle_[i] = world_.AddBody(b.box, b.mass_kg, reference_[i]);
+    active_dirty_ = true;
+  }
+  bool added(int i) const { return handle_[i] >= 0; }
+  bool gone(int i) const { return gone_[i]; }
+  bool moving(int i) const { return moving_[i]; }
+  bool frozen(int i) const { return added(i) && world_.frozen(handle_[i]); }
+
+  void SetFrozen(int i, bool frozen) {
+    if (!added(i) || gone_[i] || world_.frozen(handle_[i]) == frozen) return;
+    world_.SetFrozen(handle_[i], frozen);
+    moving_[i] = false;
+    active_dirty_ = true;
+  }
+
+  void SetGravity(const btVector3& g) { world_.SetGravity(g); }
+
+  // From now on displacements are measured from the present poses.
+  void ResetReference() {
+    for (int i = 0; i < n_; ++i) {
+      if (added(i) && !gone_[i]) reference_[i] = world_.body(handle_[i]).getWorldTransform();
+      max_disp_mm_[i] = max_rot_deg_[i] = 0;
+      moved_[i] = false;
+    }
+  }
+
+  // Steps at least min_steps and at most max_steps, ending early once every
+  // simulated body was at rest for rest_steps steps in a row; with
+  // `end_on_move` also at the first body past a threshold.
+  SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move) {
+    SettleOutcome out;
+    int rest_run = 0;
+    for (int s = 0; s < max_steps; ++s) {
+      if (steps_ % kStopPollEverySteps == 0 && stop_.stop_requested()) {
+        out.stopped = true;
+        return out;
+      }
+      RefreshActive();
+      world_.Step();
+      ++steps_;
+      bool at_rest = true;
+      for (int i : active_) {
+        if (!Check(i, &out)) return out;
+        if (moving_[i]) at_rest = false;
+      }
+      if (out.first_mover >= 0 && end_on_move) return out;
+      rest_run = at_rest ? rest_run + 1 : 0;
+      if (s + 1 >= min_steps && rest_run >= p_.rest_steps) {
+        out.at_rest = true;
+        return out;
+      }
+    }
+    return out;
+  }
+
+  int steps() const { return steps_; }
+  double max_disp_mm(int i) const { return max_disp_mm_[i]; }
+  double max_rot_deg(int i) const { return max_rot_deg_[i]; }
+  bool moved(int i) const { return moved_[i]; }
+
+  // Ended lower than its planned base by more than half its height (a body
+  // that dropped out of the world counts).
+  bool Fell(int i) const {
+    if (!added(i)) return false;
+    if (gone_[i]) return true;
+    const double z = world_.body(handle_[i]).getWorldTransform().getOrigin().z();
+    const Box& b = in_.scene.bodies[i].box;
+    return z < (b.z + b.size_z / 2.0) * kMmToM - b.size_z * 0.5 * kMmToM;
+  }
+
+ private:
+  // Checks body i after a step. False when the run must end (blow-up).
+  bool Check(int i, SettleOutcome* out) {
+    const btRigidBody& body = world_.body(handle_[i]);
+    const btTransform& t = body.getWorldTransform();
+    const btQuaternion q = t.getRotation();
+    if (!Finite(t.getOrigin()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) ||
+        !std::isfinite(q.z()) || !std::isfinite(q.w())) {
+      out->blown_up = true;
+      out->blowup_reason =
+          absl::StrFormat("%s: non-finite transform at step %d", in_.Name(i), steps_);
+      return false;
+    }
+    const btVector3& v = body.getLinearVelocity();
+    const btVector3& w = body.getAngularVelocity();
+    if (!Finite(v) || !Finite(w) || v.length() > p_.runaway_speed_m_s) {
+      out->blown_up = true;
+      out->blowup_reason = absl::StrFormat("%s: runaway velocity %.3g m/s at step %d",
+                                           in_.Name(i), double(v.length()), steps_);
+      return false;
+    }
+    const double disp_mm = double((t.getOrigin() - reference_[i].getOrigin()).length()) / kMmToM;
+    const double rot_deg =
+        RotationAngle(reference_[i].getRotation().inverse() * q) * kRadToDeg;
+    max_disp_mm_[i] = std::max(max_disp_mm_[i], disp_mm);
+    max_rot_deg_[i] = std::max(max_rot_deg_[i], rot_deg);
+    if (!moved_[i] && (disp_mm > p_.max_displacement_mm || rot_deg > p_.max_rotation_deg)) {
+      moved_[i] = true;
+      if (out->first_mover < 0) out->first_mover = i;
+    }
+    moving_[i] = v.length() * 1000.0 > p_.rest_linear_mm_s ||
+                 w.length() * kRadToDeg > p_.rest_angular_deg_s;
+    if (t.getOrigin().z() < out_of_world_z_m_) {
+      world_.Remove(handle_[i]);
+      gone_[i] = true;
+      moving_[i] = false;
+      active_dirty_ = true;
+    }
+    return true;
+  }
+
+  void RefreshActive() {
+    if (!active_dirty_) return;
+    active_.clear();
+    for (int i = 0; i < n_; ++i) {
+      if (added(i) && !gone_[i] && !world_.frozen(handle_[i])) active_.push_back(i);
+    }
+    active_dirty_ = false;
+  }
+
+  const Input& in_;
+  const ReplayParams& p_;
+  const double dt_;
+  const StopToken stop_;
+  World world_;
+  const int n_;
+  std::vector<int> handle_;
+  std::vector<bool> gone_;
+  std::vector<bool> moving_;
+  std::vector<btTransform> reference_;
+  std::vector<double> max_disp_mm_, max_rot_deg_;
+  std::vector<bool> moved_;
+  std::vector<int> active_;
+  bool active_dirty_ = true;
+  int steps_ = 0;
+  double out_of_world_z_m_ = -1;
+};
+
+// ---------------------------------------------------------------------------
+// Pre-checks.
+
+absl::Status Reject(std::vector<std::string> problems) {
+  const size_t total = problems.size();
+  if (total > kMaxProblemsListed) {
+    problems.resize(kMaxProblemsListed);
+    problems.push_back(absl::StrFormat("and %d more", total - kMaxProblemsListed));
+  }
+  return absl::InvalidArgumentError("replay pre-check: " + absl::StrJoin(problems, "; "));
+}
+
+bool Supports(const Box& under, const Box& box, int64_t gap_mm) {
+  const int64_t dz = box.z - under.max_z();
+  return dz >= 0 && dz <= gap_mm && FootprintOverlap(under, box) > 0;
+}
+
+bool InsideBox(const Box& outer, const Box& b) {
+  return b.x >= outer.x && b.y >= outer.y && b.z >= outer.z && b.max_x() <= outer.max_x() &&
+         b.max_y() <= outer.max_y() && b.max_z() <= outer.max_z();
+}
+
+std::string BoxText(const Box& b) {
+  return absl::StrFormat("[%d,%d,%d]+[%d,%d,%d] mm", b.x, b.y, b.z, b.size_x, b.size_y,
+                         b.size_z);
+}
+
+// On success fills supporters[i]: the bodies before i (loading order) that
+// carry i by the planned geometry.
+absl::Status PreCheck(const Input& in, const ReplayParams& p,
+                      std::vector<std::vector<int>>* supporters) {
+  const Scene& scene = in.scene;
+  const int n = static_cast<int>(scene.bodies.size());
+  std::vector<std::string> problems;
+  auto coord_ok = [](const Box& b) {
+    return std::abs(b.x) <= kMaxCoordinateMm && std::abs(b.y) <= kMaxCoordinateMm &&
+           std::abs(b.z) <= kMaxCoordinateMm;
+  };
+  for (size_t s = 0; s < scene.statics.size(); ++s) {
+    const Box& b = scene.statics[s];
+    for (int64_t e : {b.size_x, b.size_y, b.size_z}) {
+      if (e <= 0 || e > kMaxStaticSizeMm) {
+        problems.push_back(absl::StrFormat("static %d: size %s out of (0, %d] mm", s,
+                                           BoxText(b), kMaxStaticSizeMm));
+        break;
+      }
+    }
+    if (!coord_ok(b)) problems.push_back(absl::StrFormat("static %d: absurd position", s));
+  }
+  if (scene.statics.empty()) problems.push_back("scene has no static body (deck)");
+  std::vector<bool> sane(n, true);
+  for (int i = 0; i < n; ++i) {
+    const SceneBody& b = scene.bodies[i];
+    for (int64_t e : {b.box.size_x, b.box.size_y, b.box.size_z}) {
+      if (e < kMinBodySizeMm || e > kMaxBodySizeMm) {
+        problems.push_back(absl::StrFormat("%s: size %d x %d x %d mm, each side must be in [%d, %d]",
+                                           in.Name(i), b.box.size_x, b.box.size_y, b.box.size_z,
+                                           kMinBodySizeMm, kMaxBodySizeMm));
+        sane[i] = false;
+        break;
+      }
+    }
+    if (!coord_ok(b.box)) {
+      problems.push_back(absl::StrFormat("%s: absurd position %s", in.Name(i), BoxText(b.box)));
+      sane[i] = false;
+    }
+    if (!std::isfinite(b.mass_kg) || b.mass_kg < kMinMassKg || b.mass_kg > kMaxMassKg) {
+      problems.push_back(absl::StrFormat("%s: mass %g kg, must be finite and in [%g, %g]",
+                                         in.Name(i), b.mass_kg, kMinMassKg, kMaxMassKg));
+      sane[i] = false;
+    }
+  }
+  if (!problems.empty()) return Reject(std::move(problems));
+
+  const Box& env = scene.envelope;
+  if (env.size_x > 0 && env.size_y > 0 && env.size_z > 0) {
+    for (int i = 0; i < n; ++i) {
+      if (!InsideBox(env, scene.bodies[i].box)) {
+        problems.push_back(absl::StrFormat("%s: %s outside the envelope %s", in.Name(i),
+                                           BoxText(scene.bodies[i].box), BoxText(env)));
+      }
+    }
+  }
+  // Overlaps: sweep along x.
+  std::vector<int> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0);
+  std::stable_sort(by_x.begin(), by_x.end(), [&](int a, int b) {
+    return scene.bodies[a].box.x < scene.bodies[b].box.x;
+  });
+  std::vector<std::pair<int, int>> overlaps;
+  for (int a = 0; a < n; ++a) {
+    const Box& ba = scene.bodies[by_x[a]].box;
+    for (int b = a + 1; b < n && scene.bodies[by_x[b]].box.x < ba.max_x(); ++b) {
+      if (Interpenetrate(ba, scene.bodies[by_x[b]].box)) {
+        overlaps.emplace_back(std::min(by_x[a], by_x[b]), std::max(by_x[a], by_x[b]));
+      }
+    }
+  }
+  std::sort(overlaps.begin(), overlaps.end());
+  for (const auto& [i, j] : overlaps) {
+    const Box& a = scene.bodies[i].box;
+    const Box& b = scene.bodies[j].box;
+    problems.push_back(absl::StrFormat(
+        "%s and %s overlap by %d x %d x %d mm", in.Name(i), in.Name(j),
+        OverlapLength(a.x, a.max_x(), b.x, b.max_x()), OverlapLength(a.y, a.max_y(), b.y, b.max_y()),
+        OverlapLength(a.z, a.max_z(), b.z, b.max_z())));
+  }
+  for (int i = 0; i < n; ++i) {
+    for (size_t s = 0; s < scene.statics.size(); ++s) {
+      if (Interpenetrate(scene.bodies[i].box, scene.statics[s])) {
+        problems.push_back(absl::StrFormat("%s overlaps static %d (deck/wall) %s", in.Name(i), s,
+                                           BoxText(scene.statics[s])));
+      }
+    }
+  }
+  // Floating: nothing under the base at the box's turn in the loading order.
+  const int64_t gap = static_cast<int64_t>(std::floor(p.support_gap_mm));
+  supporters->assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    const Box& box = scene.bodies[i].box;
+    bool on_static = false;
+    for (const Box& s : scene.statics) on_static = on_static || Supports(s, box, gap);
+    std::vector<int> later;
+    for (int j = 0; j < n; ++j) {
+      if (j == i || !Supports(scene.bodies[j].box, box, gap)) continue;
+      if (j < i) {
+        (*supporters)[i].push_back(j);
+      } else {
+        later.push_back(j);
+      }
+    }
+    if (on_static || !(*supporters)[i].empty()) continue;
+    if (later.empty()) {
+      problems.push_back(absl::StrFormat("%s at %s is floating: nothing under its base",
+                                         in.Name(i), BoxText(box)));
+    } else {
+      std::vector<std::string> names;
+      for (int j : later) names.push_back(in.Name(j));
+      problems.push_back(absl::StrFormat(
+          "%s is floating at its turn in the loading order: what carries it (%s) comes later",
+          in.Name(i), absl::StrJoin(names, ", ")));
+    }
+  }
+  if (!problems.empty()) return Reject(std::move(problems));
+  return absl::OkStatus();
+}
+
+// ---------------------------------------------------------------------------
+// The run.
+
+double AutoTimeStep(const Scene& scene, const ReplayParams& p) {
+  if (p.time_step_s > 0) return p.time_step_s;
+  if (scene.bodies.empty()) return 1.0 / 240;
+  int64_t lo = scene.bodies[0].box.z, hi = scene.bodies[0].box.max_z();
+  for (const SceneBody& b : scene.bodies) {
+    lo = std::min(lo, b.box.z);
+    hi = std::max(hi, b.box.max_z());
+  }
+  return (hi - lo) > kTallLoadMm ? 1.0 / 480 : 1.0 / 240;
+}
+
+// Adds to `closure` (marked in `in_closure`) body i and, transitively, all
+// bodies that carry it.
+void SupportClosure(int i, const std::vector<std::vector<int>>& supporters,
+                    std::vector<char>* in_closure) {
+  std::vector<int> todo = {i};
+  (*in_closure)[i] = 1;
+  while (!todo.empty()) {
+    const int k = todo.back();
+    todo.pop_back();
+    for (int j : supporters[k]) {
+      if (!(*in_closure)[j]) {
+        (*in_closure)[j] = 1;
+        todo.push_back(j);
+      }
+    }
+  }
+}
+
+std::string MoverText(const Simulation& sim, const Input& in, int i, const ReplayParams& p) {
+  return absl::StrFormat("%s moved %.1f mm / %.2f deg from its planned pose (limits %g mm / %g deg)",
+                         in.Name(i), sim.max_disp_mm(i), sim.max_rot_deg(i),
+                         p.max_displacement_mm, p.max_rotation_deg);
+}
+
+// The transport test in one direction (dx, dy): a fresh world, every box at
+// its planned pose, settled, then the horizontal level raised step by step.
+// Returns false when stopped.
+bool TransportDirection(const Input& in, const ReplayParams& p, double dt, StopToken stop,
+                        int dx, int dy, TransportResult* result, double* simulated_s) {
+  Simulation sim(in, p, dt, stop);
+  const int n = static_cast<int>(in.scene.bodies.size());
+  for (int i = 0; i < n; ++i) sim.Add(i);
+  SettleOutcome o = sim.Settle(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt),
+                               /*end_on_move=*/true);
+  if (o.stopped) return false;
+  result->held_g = 0;
+  if (o.blown_up || o.first_mover >= 0) {
+    result->reason = o.blown_up ? o.blowup_reason
+                                : "while settling before the ramp: " +
+                                      MoverText(sim, in, o.first_mover, p);
+    *simulated_s += sim.steps() * dt;
+    return true;
+  }
+  sim.ResetReference();
+  const int levels = static_cast<int>(std::floor(p.transport_max_g / p.transport_step_g + 1e-9));
+  std::vector<double> ramp;
+  for (int k = 1; k <= levels; ++k) ramp.push_back(k * p.transport_step_g);
+  if (ramp.empty() || ramp.back() < p.transport_max_g - 1e-9) ramp.push_back(p.transport_max_g);
+  result->reason = absl::StrFormat("held the maximum, %g g", p.transport_max_g);
+  for (double level : ramp) {
+    sim.SetGravity(btVector3(static_cast<btScalar>(dx * level * kGravity),
+                             static_cast<btScalar>(dy * level * kGravity),
+                             static_cast<btScalar>(-kGravity)));
+    o = sim.Settle(StepsFor(p.transport_min_hold_s, dt), StepsFor(p.transport_hold_s, dt),
+                   /*end_on_move=*/true);
+    if (o.stopped) return false;
+    if (o.blown_up || o.first_mover >= 0) {
+      result->reason = absl::StrFormat(
+          "at %g g: %s", level,
+          o.blown_up ? o.blowup_reason : MoverText(sim, in, o.first_mover, p));
+      break;
+    }
+    result->held_g = level;
+  }
+  *simulated_s += sim.steps() * dt;
+  return true;
+}
+
+absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& p, StopToken stop) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RETURN_IF_ERROR(ValidateParams(p));
+  std::vector<std::vector<int>> supporters;
+  RETURN_IF_ERROR(PreCheck(in, p, &supporters));
+
+  const Scene& scene = in.scene;
+  const int n = static_cast<int>(scene.bodies.size());
+  const double dt = AutoTimeStep(scene, p);
+  StabilityReport report;
+  report.max_displacement_mm = p.max_displacement_mm;
+  report.max_rotation_deg = p.max_rotation_deg;
+  report.time_step_s = dt;
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+
+  Simulation sim(in, p, dt, stop);
+  bool stopped = false;
+  bool blown_up = false;
+  std::string phase;
+  auto note_mover = [&](const SettleOutcome& o, const std::string& when) {
+    if (o.first_mover >= 0 && report.first_moved_index < 0) {
+      report.first_moved_index = in.report_index[o.first_mover];
+      report.first_moved_step = sim.steps();
+      report.reason = absl::StrFormat("%s at step %d (%.3f s), %s", MoverText(sim, in, o.first_mover, p),
+                                      sim.steps(), sim.steps() * dt, when);
+    }
+    if (o.blown_up) {
+      blown_up = true;
+      report.reason = o.blowup_reason + ", " + when +
+                      (report.reason.empty() ? "" : "; before that: " + report.reason);
+    }
+    stopped = stopped || o.stopped;
+  };
+
+  // Build: one box at a time in loading order.
+  const int min_box = StepsFor(p.settle_min_per_box_s, dt);
+  const int max_box = StepsFor(p.settle_per_box_s, dt);
+  std::vector<char> keep(n, 0);
+  for (int k = 0; k < n && !stopped && !blown_up; ++k) {
+    if (p.freeze_settled) {
+      std::fill(keep.begin(), keep.end(), 0);
+      SupportClosure(k, supporters, &keep);
+      for (int i = 0; i < k; ++i) sim.SetFrozen(i, !(keep[i] || sim.moving(i)));
+    }
+    sim.Add(k);
+    const SettleOutcome o = sim.Settle(std::min(min_box, max_box), max_box,
+                                       /*end_on_move=*/p.stop_at_first_move);
+    note_mover(o, "settling after " + in.Name(k) + " was placed");
+    if (report.first_moved_index >= 0) break;
+  }
+  // Final settle of what was built, everything dynamic.
+  if (!stopped && !blown_up && !(p.stop_at_first_move && report.first_moved_index >= 0)) {
+    for (int i = 0; i < n; ++i) sim.SetFrozen(i, false);
+    const SettleOutcome o =
+        sim.Settle(std::min(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt)),
+                   StepsFor(p.final_settle_s, dt), /*end_on_move=*/p.stop_at_first_move);
+    note_mover(o, "in the final settle");
+  }
+
+  report.steps = sim.steps();
+  report.simulated_s = sim.steps() * dt;
+  report.boxes.resize(n);
+  for (int i = 0; i < n; ++i) {
+    BoxMotion& m = report.boxes[i];
+    m.index = in.report_index[i];
+    m.id = scene.bodies[i].id;
+    m.displacement_mm = sim.max_disp_mm(i);
+    m.rotation_deg = sim.max_rot_deg(i);
+    m.moved = sim.moved(i);
+    m.fell = sim.Fell(i);
+  }
+  std::sort(report.boxes.begin(), report.boxes.end(),
+            [](const BoxMotion& a, const BoxMotion& b) { return a.index < b.index; });
+  if (stopped) {
+    report.verdict = Verdict::kNotRun;
+    report.stopped = stop.Poll();
+    if (report.stopped == StopReason::kNone) report.stopped = StopReason::kCancelled;
+    report.wall_s = wall();
+    return report;
+  }
+  report.verdict = (blown_up || report.first_moved_index >= 0) ? Verdict::kUnstable
+                                                               : Verdict::kStable;
+
+  if (p.transport_test) {
+    static constexpr struct {
+      const char* name;
+      int dx, dy;
+    } kDirections[] = {{"+x", 1, 0}, {"-x", -1, 0}, {"+y", 0, 1}, {"-y", 0, -1}};
+    for (const auto& d : kDirections) {
+      TransportResult t;
+      t.direction = d.name;
+      if (report.verdict != Verdict::kStable) {
+        t.reason = "not run: the load is UNSTABLE";
+      } else if (!TransportDirection(in, p, dt, stop, d.dx, d.dy, &t,
+                                     &report.transport_simulated_s)) {
+        report.verdict = Verdict::kNotRun;
+        report.stopped = stop.Poll();
+        if (report.stopped == StopReason::kNone) report.stopped = StopReason::kCancelled;
+        report.transport.clear();
+        report.wall_s = wall();
+        return report;
+      }
+      report.transport.push_back(std::move(t));
+    }
+  }
+  report.wall_s = wall();
+  return report;
+}
+
+}  // namespace
+
+absl::Status ValidateParams(const ReplayParams& p) {
+  std::vector<std::string> problems;
+  auto check = [&](const char* name, double v, double lo, double hi, bool lo_open) {
+    if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo)) {
+      problems.push_back(absl::StrFormat("params.%s: must be finite and in %s%g, %g], got %g",
+                                         name, lo_open ? "(" : "[", lo, hi, v));
+    }
+  };
+  check("friction", p.friction, 0, 10, false);
+  check("time_step_s", p.time_step_s, 0, 0.05, false);
+  check("solver_iterations", p.solver_iterations, 1, 1000, false);
+  check("settle_per_box_s", p.settle_per_box_s, 0, 60, false);
+  check("final_settle_s", p.final_settle_s, 0, 600, false);
+  check("settle_min_per_box_s", p.settle_min_per_box_s, 0, 60, false);
+  check("final_settle_min_s", p.final_settle_min_s, 0, 600, false);
+  check("rest_linear_mm_s", p.rest_linear_mm_s, 0, 1e6, true);
+  check("rest_angular_deg_s", p.rest_angular_deg_s, 0, 1e6, true);
+  check("rest_steps", p.rest_steps, 1, 100000, false);
+  check("max_displacement_mm", p.max_displacement_mm, 0, 1e6, true);
+  check("max_rotation_deg", p.max_rotation_deg, 0, 180, true);
+  check("runaway_speed_m_s", p.runaway_speed_m_s, 0, 1e6, true);
+  check("support_gap_mm", p.support_gap_mm, 0, 1000, false);
+  if (p.transport_test) {
+    check("transport_max_g", p.transport_max_g, 0, 10, true);
+    check("transport_step_g", p.transport_step_g, 0, 10, true);
+    check("transport_hold_s", p.transport_hold_s, 0, 60, true);
+    check("transport_min_hold_s", p.transport_min_hold_s, 0, 60, false);
+  }
+  if (problems.empty()) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrJoin(problems, "; "));
+}
+
+absl::StatusOr<StabilityReport> ReplayScene(const Scene& scene, const ReplayParams& params,
+                                            StopToken stop) {
+  Input in{scene, {}};
+  in.report_index.resize(scene.bodies.size());
+  std::iota(in.report_index.begin(), in.report_index.end(), 0);
+  return Run(in, params, std::move(stop));
+}
+
+absl::StatusOr<StabilityReport> Replay(const Plan& plan, const ReplayParams& params,
+                                       StopToken stop) {
+  const Pallet& pallet = plan.pallet;
+  if (pallet.length_mm <= 0 || pallet.width_mm <= 0 || pallet.max_load_height_mm < 0 ||
+      pallet.length_mm > kMaxBodySizeMm || pallet.width_mm > kMaxBodySizeMm) {
+    return absl::InvalidArgumentError(
+        absl::StrFormat("replay pre-check: pallet %d x %d mm (max load height %d mm) is not a "
+                        "valid deck",
+                        pallet.length_mm, pallet.width_mm, pallet.max_load_height_mm));
+  }
+  // Loading order: by seq; equal seq keeps the placements' order.
+  std::vector<int> order(plan.placements.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+    return plan.placements[a].seq < plan.placements[b].seq;
+  });
+  Scene scene;
+  scene.statics.push_back(Box{0, 0, -kDeckThicknessMm, pallet.length_mm, pallet.width_mm,
+                              kDeckThicknessMm});
+  const int64_t height = pallet.max_load_height_mm > 0 ? pallet.max_load_height_mm
+                                                        : kMaxCoordinateMm;
+  scene.envelope = Box{0, 0, 0, pallet.length_mm, pallet.width_mm, height};
+  scene.bodies.reserve(order.size());
+  for (int i : order) {
+    const Placement& pl = plan.placements[i];
+    scene.bodies.push_back(SceneBody{pl.sku, pl.box, pl.weight_g / 1000.0});
+  }
+  Input in{scene, order};
+  return Run(in, params, std::move(stop));
+}
+
+}  // namespace palletplan::physics
