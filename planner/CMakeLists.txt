@@ -2,9 +2,11 @@
 # It links neither gRPC nor Bullet.
 add_library(palletplan_planner
   order.cc
-  plan_checker.cc
   feature_maps.cc
+  pallet_state.cc
   pallet_planner.cc
+  metrics.cc
+  plan_checker.cc
 )
 add_library(palletplan::planner ALIAS palletplan_planner)
 target_include_directories(palletplan_planner PUBLIC ${PROJECT_SOURCE_DIR})

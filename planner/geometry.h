@@ -41,4 +41,11 @@ inline bool Interpenetrate(const Box& a, const Box& b) {
          OverlapLength(a.z, a.max_z(), b.z, b.max_z()) > 0;
 }
 
+// The smallest box containing both.
+inline Box BoundingBox(const Box& a, const Box& b) {
+  const int64_t x0 = std::min(a.x, b.x), y0 = std::min(a.y, b.y), z0 = std::min(a.z, b.z);
+  return Box{x0, y0, z0, std::max(a.max_x(), b.max_x()) - x0, std::max(a.max_y(), b.max_y()) - y0,
+             std::max(a.max_z(), b.max_z()) - z0};
+}
+
 }  // namespace palletplan

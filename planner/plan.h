@@ -97,6 +97,11 @@ struct Plan {
   int best_k = 0;  // k of the sweep that gave this plan
   // Robot model the loading order (seq, Placement::approach) is for.
   RobotModel robot = RobotModel::kOneSided;
+  // Whether a robot of that model can build the plan in the order seq; when
+  // false, `sequence_note` says why (the boxes that block one another) and
+  // seq is the planner's gravity order.
+  bool robot_packable = false;
+  std::string sequence_note;
 };
 
 }  // namespace palletplan

@@ -11,8 +11,8 @@
 namespace palletplan {
 
 struct CheckOptions {
-  // Each box's centre of mass must lie inside the bounding rectangle of its
-  // support contacts by at least this fraction of the box side (0 = on edge ok).
+  // Each box's centre of mass must lie inside the convex hull of its support
+  // contacts, at least this fraction of its shorter side from the hull's edge.
   double com_margin_fraction = 0.0;
   bool check_counts = true;  // placed + unplaced == ordered, per sku
 };
@@ -27,9 +27,5 @@ struct CheckOptions {
 // counts match the order.
 std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
                                    const CheckOptions& options = {});
-
-// The §IV-B metrics recomputed from the boxes alone (runtime left 0).
-// Supports / contacts count boxes touching over a positive area.
-PlanMetrics ComputeMetrics(const std::vector<Box>& boxes, int64_t boxes_ordered);
 
 }  // namespace palletplan

@@ -18,9 +18,34 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cc)
   add_library(palletplan_pipeline pipeline.cc)
   add_library(palletplan::pipeline ALIAS palletplan_pipeline)
   target_include_directories(palletplan_pipeline PUBLIC ${PROJECT_SOURCE_DIR})
-  target_link_libraries(palletplan_pipeline PUBLIC palletplan::planner palletplan::physics)
+  target_link_libraries(palletplan_pipeline PUBLIC palletplan::planner palletplan::sequence
+    palletplan::physics absl::strings)
 endif()
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/jobs/CMakeLists.txt)
   add_subdirectory(jobs)
+endif()
+
+# The gRPC services. Needs the pipeline (lead) to link.
+if(TARGET palletplan_pipeline)
+  add_library(palletplan_server
+    call_context.cc
+    call_runner.cc
+    pallet_service.cc
+    plan_pallet_handler.cc
+    request_checks.cc
+    request_log.cc
+    server.cc
+    services.cc
+    verify_plan_handler.cc
+    worker_pool.cc
+  )
+  add_library(palletplan::server ALIAS palletplan_server)
+  target_include_directories(palletplan_server PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(palletplan_server PUBLIC
+    palletplan::convert palletplan::pipeline palletplan::proto
+    gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog Threads::Threads)
+
+  add_executable(palletd main.cc)
+  target_link_libraries(palletd PRIVATE palletplan::server CLI11::CLI11)
 endif()

@@ -18,6 +18,11 @@ struct PipelineOptions {
   BeamSearchParams beam;
   physics::ReplayParams replay;
   bool verify = true;  // run the physics replay (off: verdict NOT_RUN)
+  // The loading sequence is computed for this robot model (Pienkosz 2024).
+  RobotModel robot = RobotModel::kOneSided;
+  // Robot-packability as a hard constraint on drops (Schuster §III-C): the
+  // plan is then always buildable by `robot`. Overrides beam.drop_filter.
+  bool robot_constraint = false;
 };
 
 struct VerifiedPlan {

@@ -1,0 +1,146 @@
+// palletbench: plans order files in-process, the way palletd would, and
+// writes DIR/<name>.plan.json (FORMATS.md plan shape, with the replay report)
+// and DIR/summary.csv:
+//   order, boxes ordered, stacked, density, avg box support, avg face
+//   contacts, seconds, peak RSS, then verdict, replay seconds, checker errors,
+//   best k, robot-packable.
+// Each order runs in a child process so that its peak RSS is its own.
+//
+//   palletbench ORDER.json... --out DIR [planner options]
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "CLI/CLI.hpp"
+#include "absl/strings/str_format.h"
+#include "planner/order.h"
+#include "planner/plan_checker.h"
+#include "planner/sequence/loading_sequence.h"
+#include "server/pipeline.h"
+#include "server/plan_files.h"
+
+namespace palletplan {
+namespace {
+
+// One summary line for one order, or an error line. Runs in the child.
+std::string RunOrder(const std::string& path, const std::string& out_dir,
+                     const PipelineOptions& options) {
+  const std::string name = std::filesystem::path(path).stem().string();
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
+  if (!raw.ok()) return absl::StrFormat("%s,ERROR,%s", name, raw.status().ToString());
+  OrderLimits limits;
+  limits.max_boxes = 100000;
+  absl::StatusOr<Order> order = BuildOrder(*raw, limits);
+  if (!order.ok()) return absl::StrFormat("%s,ERROR,%s", name, order.status().ToString());
+  absl::StatusOr<VerifiedPlan> result = PlanAndVerify(*order, options);
+  if (!result.ok()) return absl::StrFormat("%s,ERROR,%s", name, result.status().ToString());
+  const Plan& plan = result->plan;
+  const physics::StabilityReport& report = result->report;
+  const std::vector<std::string> errors = CheckPlan(*order, plan);
+  for (const std::string& e : errors) std::cerr << name << ": check: " << e << "\n";
+  const std::string out = (std::filesystem::path(out_dir) / (name + ".plan.json")).string();
+  if (absl::Status s = WritePlanFile(out, plan, report); !s.ok())
+    return absl::StrFormat("%s,ERROR,%s", name, s.ToString());
+  const PlanMetrics& m = plan.metrics;
+  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s", name, m.boxes_ordered,
+                         m.boxes_stacked, m.stack_density, m.avg_box_support, m.avg_face_contacts,
+                         m.runtime_s, physics::VerdictName(report.verdict), report.wall_s,
+                         errors.size(), plan.best_k, plan.robot_packable ? "yes" : "no");
+}
+
+// Runs RunOrder in a child; returns its line with the child's peak RSS (MiB)
+// inserted after the seconds column.
+std::string RunInChild(const std::string& path, const std::string& out_dir,
+                       const PipelineOptions& options) {
+  int fds[2];
+  if (pipe(fds) != 0) return path + ",ERROR,pipe failed";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    close(fds[0]);
+    const std::string line = RunOrder(path, out_dir, options);
+    if (write(fds[1], line.data(), line.size()) < 0) _exit(2);
+    _exit(0);
+  }
+  close(fds[1]);
+  std::string line;
+  char buf[4096];
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) line.append(buf, n);
+  close(fds[0]);
+  int status = 0;
+  struct rusage usage {};
+  wait4(pid, &status, 0, &usage);
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    return std::filesystem::path(path).stem().string() + ",ERROR,child crashed";
+  // Insert peak RSS after the 7th column (seconds).
+  size_t pos = 0;
+  for (int c = 0; c < 7 && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
+  const std::string rss = absl::StrFormat("%.1f", usage.ru_maxrss / 1024.0);
+  if (pos == std::string::npos) return line;
+  return line.substr(0, pos) + "," + rss + line.substr(pos);
+}
+
+}  // namespace
+}  // namespace palletplan
+
+int main(int argc, char** argv) {
+  using namespace palletplan;
+  CLI::App app{"palletbench: plan order files in-process and summarise"};
+  std::vector<std::string> files;
+  std::string out_dir;
+  PipelineOptions options;
+  BeamSearchParams& b = options.beam;
+  std::string robot = "ONE_SIDED";
+  bool no_verify = false, no_transport = false;
+  app.add_option("orders", files, "order files (FORMATS.md pallet order JSON)")->required();
+  app.add_option("--out", out_dir, "output directory")->required();
+  app.add_option("--k-max", b.k_max, "largest k of the sweep")->capture_default_str();
+  app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
+  app.add_option("--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
+  app.add_option("--resolution-mm", b.resolution_mm, "grid cell size")->capture_default_str();
+  app.add_option("--height-tolerance-mm", b.height_tolerance_mm)->capture_default_str();
+  app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
+  app.add_option("--com-margin", b.com_margin_fraction)->capture_default_str();
+  app.add_option("--w-base-supports", b.w_base_supports)->capture_default_str();
+  app.add_option("--w-sides", b.w_sides_supported)->capture_default_str();
+  app.add_option("--w-surface", b.w_surface_support)->capture_default_str();
+  app.add_option("--w-base-height", b.w_base_height)->capture_default_str();
+  app.add_option("--w-volume", b.w_volume)->capture_default_str();
+  app.add_option("--robot", robot, "ONE_SIDED, MULTI_SIDED or TOP_FRONT")->capture_default_str();
+  app.add_flag("--robot-constraint", options.robot_constraint,
+               "robot-packability as a hard constraint on drops");
+  app.add_flag("--no-verify", no_verify, "skip the physics replay");
+  app.add_flag("--no-transport", no_transport, "skip the transport test of the replay");
+  CLI11_PARSE(app, argc, argv);
+  absl::StatusOr<RobotModel> model = sequence::ParseRobotModel(robot);
+  if (!model.ok()) {
+    std::cerr << model.status() << "\n";
+    return 2;
+  }
+  options.robot = *model;
+  options.verify = !no_verify;
+  options.replay.transport_test = !no_transport;
+  std::filesystem::create_directories(out_dir);
+  std::ofstream csv(std::filesystem::path(out_dir) / "summary.csv");
+  const std::string header =
+      "order,boxes_ordered,stacked,density,avg_box_support,avg_face_contacts,seconds,peak_rss_mib,"
+      "verdict,replay_s,check_errors,best_k,robot_packable";
+  csv << header << "\n";
+  std::cout << header << std::endl;
+  int failures = 0;
+  for (const std::string& f : files) {
+    const std::string line = RunInChild(f, out_dir, options);
+    if (line.find(",ERROR,") != std::string::npos) ++failures;
+    csv << line << "\n";
+    csv.flush();
+    std::cout << line << std::endl;
+  }
+  return failures == 0 ? 0 : 1;
+}

@@ -1,0 +1,110 @@
+// A small generic beam search (the engine); the pallet planner is one scheme
+// for it. Deterministic: children are generated, deduplicated and selected in
+// a fixed order, so the same scheme and root give the same result.
+//
+// A Scheme provides:
+//   using State = ...; using Child = ...;
+//   void Expand(const State&, std::vector<Child>&);   // appends children
+//   double Score(const State& parent, const Child&);  // global score of the child
+//   uint64_t Key(const State& parent, const Child&);  // dedupe key of the child
+//   State Make(const State& parent, const Child&);
+//   double Score(const State&);                       // of a built state
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <unordered_map>
+#include <vector>
+
+#include "planner/stop_token.h"
+
+namespace palletplan {
+
+template <typename State>
+struct BeamResult {
+  std::optional<State> best_finished;  // best state that had no children
+  std::optional<State> best_frontier;  // best state of the last beam (set when stopped)
+  int iterations = 0;
+  StopReason stopped = StopReason::kNone;
+};
+
+// Runs the beam of `width` states from `root` until no state has children.
+// `on_iteration(iteration, beam)` is called after each selection.
+template <typename Scheme, typename OnIteration>
+BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::State root,
+                                              int width, StopToken stop,
+                                              OnIteration&& on_iteration) {
+  using State = typename Scheme::State;
+  using Child = typename Scheme::Child;
+  BeamResult<State> result;
+  std::vector<State> beam;
+  beam.push_back(std::move(root));
+  double best_finished_score = 0;
+
+  struct Entry {
+    int parent;
+    Child child;
+    double score;
+  };
+  std::vector<Entry> entries;
+  std::vector<Child> children;
+  while (!beam.empty()) {
+    entries.clear();
+    for (int p = 0; p < static_cast<int>(beam.size()); ++p) {
+      if (StopReason r = stop.Poll(); r != StopReason::kNone) {
+        result.stopped = r;
+        auto best = std::max_element(beam.begin(), beam.end(), [&](const State& a, const State& b) {
+          return scheme.Score(a) < scheme.Score(b);
+        });
+        result.best_frontier = std::move(*best);
+        return result;
+      }
+      children.clear();
+      scheme.Expand(beam[p], children);
+      if (children.empty()) {
+        const double s = scheme.Score(beam[p]);
+        if (!result.best_finished || s > best_finished_score) {
+          best_finished_score = s;
+          result.best_finished = beam[p];
+        }
+        continue;
+      }
+      for (Child& c : children) {
+        const double s = scheme.Score(beam[p], c);
+        entries.push_back({p, std::move(c), s});
+      }
+    }
+    // Duplicate states (same key) are removed before selection; the first
+    // generated of equal-scored duplicates is kept.
+    std::unordered_map<uint64_t, int> first;
+    std::vector<int> order;
+    for (int e = 0; e < static_cast<int>(entries.size()); ++e) {
+      const uint64_t key = scheme.Key(beam[entries[e].parent], entries[e].child);
+      auto [it, inserted] = first.emplace(key, e);
+      if (inserted) {
+        order.push_back(e);
+      } else if (entries[e].score > entries[it->second].score) {
+        std::replace(order.begin(), order.end(), it->second, e);
+        it->second = e;
+      }
+    }
+    const size_t keep = std::min<size_t>(order.size(), static_cast<size_t>(width));
+    std::partial_sort(order.begin(), order.begin() + keep, order.end(), [&](int a, int b) {
+      if (entries[a].score != entries[b].score) return entries[a].score > entries[b].score;
+      return a < b;
+    });
+    std::vector<State> next;
+    next.reserve(keep);
+    for (size_t n = 0; n < keep; ++n) {
+      const Entry& e = entries[order[n]];
+      next.push_back(scheme.Make(beam[e.parent], e.child));
+    }
+    beam = std::move(next);
+    ++result.iterations;
+    if (!beam.empty()) on_iteration(result.iterations, beam);
+  }
+  return result;
+}
+
+}  // namespace palletplan

@@ -1,0 +1,59 @@
+#include "planner/feature_maps.h"
+
+#include <algorithm>
+
+namespace palletplan {
+
+FeatureMaps::FeatureMaps(int64_t length_mm, int64_t width_mm, int resolution_mm)
+    : nx_(static_cast<int>((length_mm + resolution_mm - 1) / resolution_mm)),
+      ny_(static_cast<int>((width_mm + resolution_mm - 1) / resolution_mm)),
+      res_(resolution_mm),
+      height_(static_cast<size_t>(nx_) * ny_, 0),
+      drop_index_(static_cast<size_t>(nx_) * ny_, kDeck) {}
+
+FeatureMaps::CellRange FeatureMaps::Cells(const Box& b) const {
+  CellRange r;
+  r.i0 = static_cast<int>(b.x / res_);
+  r.j0 = static_cast<int>(b.y / res_);
+  r.i1 = std::min<int>(nx_, static_cast<int>((b.max_x() + res_ - 1) / res_));
+  r.j1 = std::min<int>(ny_, static_cast<int>((b.max_y() + res_ - 1) / res_));
+  return r;
+}
+
+FeatureMaps FeatureMaps::Recompute(int64_t length_mm, int64_t width_mm, int resolution_mm,
+                                   const std::vector<Box>& boxes) {
+  FeatureMaps m(length_mm, width_mm, resolution_mm);
+  for (int i = 0; i < m.nx_; ++i) {
+    for (int j = 0; j < m.ny_; ++j) {
+      const Box cell{static_cast<int64_t>(i) * resolution_mm,
+                     static_cast<int64_t>(j) * resolution_mm, 0, resolution_mm, resolution_mm, 1};
+      for (size_t k = 0; k < boxes.size(); ++k) {
+        const int32_t top = static_cast<int32_t>(boxes[k].max_z());
+        if (FootprintOverlap(cell, boxes[k]) > 0 && top >= m.height_[m.index(i, j)]) {
+          m.height_[m.index(i, j)] = top;
+          m.drop_index_[m.index(i, j)] = static_cast<int32_t>(k);
+        }
+      }
+    }
+  }
+  return m;
+}
+
+void SlidingMax(const int32_t* in, int n, int stride, int w, int32_t* out, int out_stride,
+                std::vector<int32_t>& scratch) {
+  if (w > n || w <= 0) return;
+  scratch.resize(2 * static_cast<size_t>(n));
+  int32_t* g = scratch.data();      // max from block start to k
+  int32_t* h = scratch.data() + n;  // max from k to block end
+  for (int k = 0; k < n; ++k) {
+    const int32_t v = in[k * stride];
+    g[k] = (k % w == 0) ? v : std::max(g[k - 1], v);
+  }
+  for (int k = n - 1; k >= 0; --k) {
+    const int32_t v = in[k * stride];
+    h[k] = (k == n - 1 || (k + 1) % w == 0) ? v : std::max(h[k + 1], v);
+  }
+  for (int k = 0; k + w <= n; ++k) out[k * out_stride] = std::max(h[k], g[k + w - 1]);
+}
+
+}  // namespace palletplan

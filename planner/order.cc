@@ -1,0 +1,157 @@
+#include "planner/order.h"
+
+#include <cmath>
+#include <set>
+
+#include "absl/strings/str_cat.h"
+
+namespace palletplan {
+namespace {
+
+std::string Num(double v) {
+  if (std::isnan(v)) return "NaN";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return absl::StrCat(v);
+}
+
+absl::Status Invalid(const std::string& field, const std::string& rule, double got) {
+  return absl::InvalidArgumentError(absl::StrCat(field, ": ", rule, ", got ", Num(got)));
+}
+
+// A length in mm that must be finite, > 0 and <= max.
+absl::Status CheckLength(const std::string& field, double v, double max) {
+  if (!std::isfinite(v)) return Invalid(field, "must be a finite number", v);
+  if (v <= 0) return Invalid(field, "must be > 0", v);
+  if (v > max) return Invalid(field, absl::StrCat("must be <= ", Num(max)), v);
+  return absl::OkStatus();
+}
+
+// A mass or limit in kg that must be finite, >= 0 (or > 0) and <= max.
+absl::Status CheckMass(const std::string& field, double v, double max, bool allow_zero) {
+  if (!std::isfinite(v)) return Invalid(field, "must be a finite number", v);
+  if (allow_zero ? v < 0 : v <= 0) return Invalid(field, allow_zero ? "must be >= 0" : "must be > 0", v);
+  if (v > max) return Invalid(field, absl::StrCat("must be <= ", Num(max)), v);
+  return absl::OkStatus();
+}
+
+int64_t Grams(double kg) { return std::llround(kg * 1000.0); }
+
+}  // namespace
+
+int64_t Order::total_boxes() const {
+  int64_t n = 0;
+  for (const CaseType& c : case_types) n += c.quantity;
+  return n;
+}
+
+const char* SideName(Side s) {
+  switch (s) {
+    case Side::kLength: return "LENGTH";
+    case Side::kWidth: return "WIDTH";
+    case Side::kHeight: return "HEIGHT";
+  }
+  return "HEIGHT";
+}
+
+UprightSize SizeWithUp(const CaseType& c, Side up) {
+  switch (up) {
+    case Side::kLength: return {c.width_mm, c.height_mm, c.length_mm};
+    case Side::kWidth: return {c.length_mm, c.height_mm, c.width_mm};
+    case Side::kHeight: return {c.length_mm, c.width_mm, c.height_mm};
+  }
+  return {c.length_mm, c.width_mm, c.height_mm};
+}
+
+absl::StatusOr<Order> BuildOrder(const RawOrder& raw, const OrderLimits& limits) {
+  Order order;
+  order.order_id = raw.order_id;
+  const RawPallet& p = raw.pallet;
+  const double max_mm = limits.max_dimension_mm;
+  if (absl::Status s = CheckLength("pallet.length_mm", p.length_mm, max_mm); !s.ok()) return s;
+  if (absl::Status s = CheckLength("pallet.width_mm", p.width_mm, max_mm); !s.ok()) return s;
+  if (absl::Status s = CheckLength("pallet.max_load_height_mm", p.max_load_height_mm, max_mm);
+      !s.ok())
+    return s;
+  if (absl::Status s =
+          CheckMass("pallet.max_load_weight_kg", p.max_load_weight_kg, 1e9, /*allow_zero=*/true);
+      !s.ok())
+    return s;
+  order.pallet.length_mm = static_cast<int64_t>(std::floor(p.length_mm));
+  order.pallet.width_mm = static_cast<int64_t>(std::floor(p.width_mm));
+  order.pallet.max_load_height_mm = static_cast<int64_t>(std::floor(p.max_load_height_mm));
+  order.pallet.max_load_weight_g = Grams(p.max_load_weight_kg);
+  if (order.pallet.length_mm < 1 || order.pallet.width_mm < 1 ||
+      order.pallet.max_load_height_mm < 1)
+    return absl::InvalidArgumentError("pallet: sides must be at least 1 mm");
+
+  if (raw.items.empty()) return absl::InvalidArgumentError("items: must not be empty");
+  if (static_cast<int64_t>(raw.items.size()) > limits.max_case_types)
+    return absl::ResourceExhaustedError(absl::StrCat("items: at most ", limits.max_case_types,
+                                                     " case types per order, got ",
+                                                     raw.items.size()));
+  std::set<std::string> skus;
+  int64_t total = 0;
+  for (size_t i = 0; i < raw.items.size(); ++i) {
+    const RawItem& it = raw.items[i];
+    const std::string f = absl::StrCat("items[", i, "]");
+    if (it.sku.empty()) return absl::InvalidArgumentError(f + ".sku: must not be empty");
+    if (!skus.insert(it.sku).second)
+      return absl::InvalidArgumentError(
+          absl::StrCat(f, ".sku: must be unique, \"", it.sku, "\" appears twice"));
+    for (auto [name, v] : {std::pair{".length_mm", it.length_mm},
+                           std::pair{".width_mm", it.width_mm},
+                           std::pair{".height_mm", it.height_mm}}) {
+      if (absl::Status s = CheckLength(f + name, v, max_mm); !s.ok()) return s;
+    }
+    if (absl::Status s = CheckMass(f + ".weight_kg", it.weight_kg, limits.max_weight_kg, false);
+        !s.ok())
+      return s;
+    if (absl::Status s =
+            CheckMass(f + ".max_load_on_top_kg", it.max_load_on_top_kg, 1e9, /*allow_zero=*/true);
+        !s.ok())
+      return s;
+    if (it.quantity <= 0)
+      return Invalid(f + ".quantity", "must be > 0", static_cast<double>(it.quantity));
+    total += it.quantity;
+    if (total > limits.max_boxes)
+      return absl::ResourceExhaustedError(absl::StrCat(
+          "items: at most ", limits.max_boxes, " boxes per order, got ", total, " by ", f));
+
+    CaseType c;
+    c.sku = it.sku;
+    c.length_mm = static_cast<int64_t>(std::ceil(it.length_mm));
+    c.width_mm = static_cast<int64_t>(std::ceil(it.width_mm));
+    c.height_mm = static_cast<int64_t>(std::ceil(it.height_mm));
+    c.weight_g = std::max<int64_t>(1, Grams(it.weight_kg));
+    c.quantity = it.quantity;
+    c.max_load_on_top_g = Grams(it.max_load_on_top_kg);
+    if (!it.allowed_up.empty()) {
+      c.allowed_up[0] = c.allowed_up[1] = c.allowed_up[2] = false;
+      for (size_t j = 0; j < it.allowed_up.size(); ++j) {
+        if (!it.allowed_up[j].has_value())
+          return absl::InvalidArgumentError(absl::StrCat(
+              f, ".allowed_up[", j, "]: must be one of LENGTH, WIDTH, HEIGHT"));
+        c.allowed_up[static_cast<int>(*it.allowed_up[j])] = true;
+      }
+    }
+    // The case must fit on the pallet in at least one allowed orientation.
+    bool fits = false;
+    for (int s = 0; s < 3; ++s) {
+      if (!c.allowed_up[s]) continue;
+      const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
+      const bool flat = (u.a <= order.pallet.length_mm && u.b <= order.pallet.width_mm) ||
+                        (u.b <= order.pallet.length_mm && u.a <= order.pallet.width_mm);
+      if (flat && u.h <= order.pallet.max_load_height_mm) fits = true;
+    }
+    if (!fits)
+      return absl::InvalidArgumentError(absl::StrCat(
+          f, ": case ", c.length_mm, " x ", c.width_mm, " x ", c.height_mm,
+          " mm does not fit on the pallet ", order.pallet.length_mm, " x ",
+          order.pallet.width_mm, " x ", order.pallet.max_load_height_mm,
+          " mm in any allowed orientation"));
+    order.case_types.push_back(std::move(c));
+  }
+  return order;
+}
+
+}  // namespace palletplan

@@ -1,0 +1,208 @@
+#include "planner/pallet_planner.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "planner/beam_search.h"
+#include "planner/metrics.h"
+#include "planner/pallet_state.h"
+
+namespace palletplan {
+namespace {
+
+using internal::Drop;
+using internal::PalletState;
+using internal::Problem;
+
+// The pallet scheme for the generic beam search: children are the k_local
+// best drops of every drop map (one per case type and orientation).
+class PalletScheme {
+ public:
+  using State = PalletState;
+  using Child = Drop;
+  PalletScheme(const Problem& problem, int k_local) : problem_(problem), k_local_(k_local) {}
+
+  void Expand(const State& s, std::vector<Child>& out) {
+    for (int o = 0; o < static_cast<int>(problem_.orientations.size()); ++o)
+      s.FindDrops(problem_, o, k_local_, scratch_, out);
+  }
+  double Score(const State& parent, const Child& c) { return parent.GlobalScoreWith(problem_, c); }
+  uint64_t Key(const State& parent, const Child& c) { return parent.HashWith(c); }
+  State Make(const State& parent, const Child& c) {
+    State s = parent;
+    s.Apply(problem_, c);
+    return s;
+  }
+  double Score(const State& s) { return s.GlobalScore(problem_); }
+
+ private:
+  const Problem& problem_;
+  int k_local_;
+  internal::Scratch scratch_;
+};
+
+struct RunResult {
+  int k = 0;
+  std::optional<PalletState> state;
+  double score = 0;
+  StopReason stopped = StopReason::kNone;
+};
+
+std::vector<int> SweepKs(const BeamSearchParams& p) {
+  if (p.k_fixed > 0) return {p.k_fixed};
+  // k = 1, then k_step, 2 k_step, ... <= k_max: the paper's "k = 1 to k_max
+  // in increments of 5" with six runs for k_max = 25.
+  std::vector<int> ks = {1};
+  for (int k = p.k_step; k <= p.k_max; k += p.k_step)
+    if (k > 1) ks.push_back(k);
+  return ks;
+}
+
+Plan ToPlan(const Order& order, const Problem& problem, const PalletState& state) {
+  Plan plan;
+  plan.order_id = order.order_id;
+  plan.pallet = order.pallet;
+  std::vector<Box> boxes;
+  int seq = 0;
+  for (const internal::PlacedBox& b : state.boxes()) {
+    const internal::Orientation& o = problem.orientations[b.orientation];
+    Placement pl;
+    pl.seq = ++seq;
+    pl.case_type = o.type;
+    pl.sku = order.case_types[o.type].sku;
+    pl.box = b.box;
+    pl.up = o.up;
+    pl.turned = o.turned;
+    pl.weight_g = b.weight_g;
+    plan.placements.push_back(std::move(pl));
+    boxes.push_back(b.box);
+  }
+  plan.metrics = ComputeMetrics(boxes, order.total_boxes());
+  return plan;
+}
+
+void AddUnplaced(const Order& order, const PalletState& state, StopReason stopped, Plan& plan) {
+  for (size_t t = 0; t < order.case_types.size(); ++t) {
+    const int64_t left = state.remaining()[t];
+    if (left == 0) continue;
+    const CaseType& c = order.case_types[t];
+    std::string reason;
+    if (stopped != StopReason::kNone) {
+      reason = absl::StrCat("planning stopped (", StopReasonName(stopped),
+                            ") before a place was found");
+    } else if (order.pallet.max_load_weight_g > 0 &&
+               state.total_weight_g() + c.weight_g > order.pallet.max_load_weight_g) {
+      reason = "pallet.max_load_weight_kg would be exceeded";
+    } else {
+      reason =
+          "no position on the final stack meets the placement constraints (space, max load "
+          "height, support of two opposite edges and of the centre of mass, load on top)";
+    }
+    plan.unplaced.push_back({c.sku, left, std::move(reason)});
+  }
+}
+
+}  // namespace
+
+BeamSearchParams SanitizeParams(BeamSearchParams p) {
+  p.resolution_mm = std::clamp(p.resolution_mm, 1, 1000);
+  p.height_tolerance_mm = std::clamp(p.height_tolerance_mm, 0, 1000);
+  p.k_max = std::clamp(p.k_max, 1, 200);
+  p.k_step = std::clamp(p.k_step, 1, 200);
+  p.k_fixed = std::clamp(p.k_fixed, 0, 200);
+  p.base_support_min_fraction = std::clamp(p.base_support_min_fraction, 0.0, 1.0);
+  p.com_margin_fraction = std::clamp(p.com_margin_fraction, 0.0, 0.5);
+  p.min_base_support_fraction = std::clamp(p.min_base_support_fraction, 0.0, 1.0);
+  if (!(p.support_divisor > 0)) p.support_divisor = 2.5;
+  p.threads = std::clamp(p.threads, 0, 64);
+  return p;
+}
+
+Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToken stop,
+                const ProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const Problem problem(order, SanitizeParams(raw_params));
+  const std::vector<int> ks = SweepKs(problem.params);
+  int threads = problem.params.threads > 0 ? problem.params.threads
+                                           : static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp<int>(threads, 1, static_cast<int>(ks.size()));
+
+  std::vector<RunResult> runs(ks.size());
+  std::atomic<int> next{0}, done{0};
+  std::mutex progress_mu;
+  double best_score = 0;
+  auto worker = [&] {
+    for (int n; (n = next.fetch_add(1)) < static_cast<int>(ks.size());) {
+      // Largest k first: the longest runs start early, for balance.
+      const int idx = static_cast<int>(ks.size()) - 1 - n;
+      const int k = ks[idx];
+      PalletScheme scheme(problem, k);
+      auto on_iteration = [&](int iteration, const std::vector<PalletState>& beam) {
+        if (!progress) return;
+        std::lock_guard<std::mutex> lock(progress_mu);
+        progress({k, iteration, static_cast<int>(beam.front().boxes().size()), best_score,
+                  done.load(), static_cast<int>(ks.size())});
+      };
+      BeamResult<PalletState> r = BeamSearch(scheme, PalletState(problem), k, stop, on_iteration);
+      RunResult& out = runs[idx];
+      out.k = k;
+      out.stopped = r.stopped;
+      out.state = r.stopped == StopReason::kNone ? std::move(r.best_finished)
+                                                 : std::move(r.best_frontier);
+      if (out.state) out.score = out.state->GlobalScore(problem);
+      ++done;
+      if (out.stopped == StopReason::kNone) {
+        std::lock_guard<std::mutex> lock(progress_mu);
+        best_score = std::max(best_score, out.score);
+      }
+      if (out.stopped != StopReason::kNone) return;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(worker);
+  worker();
+  for (std::thread& t : pool) t.join();
+
+  // Best finished run by GlobalScore (ties: smaller k). When the sweep was
+  // stopped and no run finished, the partial run with the most boxes.
+  const RunResult* best = nullptr;
+  for (const RunResult& r : runs) {
+    if (!r.state || r.stopped != StopReason::kNone) continue;
+    if (!best || r.score > best->score) best = &r;
+  }
+  StopReason stopped = StopReason::kNone;
+  if (!best) {
+    for (const RunResult& r : runs) {
+      if (!r.state) continue;
+      if (!best || r.state->boxes().size() > best->state->boxes().size() ||
+          (r.state->boxes().size() == best->state->boxes().size() && r.score > best->score))
+        best = &r;
+    }
+    stopped = stop.Poll();
+    if (stopped == StopReason::kNone) stopped = StopReason::kCancelled;
+  } else {
+    for (const RunResult& r : runs)
+      if (r.stopped != StopReason::kNone) stopped = r.stopped;
+  }
+  Plan plan;
+  if (best) {
+    plan = ToPlan(order, problem, *best->state);
+    plan.best_k = best->k;
+    AddUnplaced(order, *best->state, best->stopped, plan);
+  } else {
+    plan.order_id = order.order_id;
+    plan.pallet = order.pallet;
+    plan.metrics.boxes_ordered = order.total_boxes();
+    AddUnplaced(order, PalletState(problem), stopped, plan);
+  }
+  plan.stopped = stopped;
+  plan.metrics.runtime_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return plan;
+}
+
+}  // namespace palletplan

@@ -1,0 +1,335 @@
+#include "planner/pallet_state.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace palletplan::internal {
+namespace {
+
+uint64_t SplitMix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Zobrist-style key of one placed box; a state's key is the XOR of its boxes'
+// keys, so the same set of boxes reached in another order has the same key.
+uint64_t BoxKey(int type, const Box& b) {
+  uint64_t h = SplitMix(static_cast<uint64_t>(type));
+  for (int64_t v : {b.x, b.y, b.z, b.size_x, b.size_y}) h = SplitMix(h ^ static_cast<uint64_t>(v));
+  return h;
+}
+
+// Length of cell k's share of [lo, hi) on a grid of resolution r.
+int64_t CellSpan(int k, int r, int64_t lo, int64_t hi) {
+  return OverlapLength(static_cast<int64_t>(k) * r, static_cast<int64_t>(k + 1) * r, lo, hi);
+}
+
+}  // namespace
+
+Problem::Problem(const Order& o, const BeamSearchParams& p) : order(&o), params(p) {
+  const Pallet& pal = o.pallet;
+  for (int t = 0; t < static_cast<int>(o.case_types.size()); ++t) {
+    const CaseType& c = o.case_types[t];
+    for (int s = 0; s < 3; ++s) {
+      if (!c.allowed_up[s]) continue;
+      const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
+      for (bool turned : {false, true}) {
+        Orientation ori{t, static_cast<Side>(s), turned, turned ? u.b : u.a, turned ? u.a : u.b,
+                        u.h};
+        if (ori.sx > pal.length_mm || ori.sy > pal.width_mm || ori.sz > pal.max_load_height_mm)
+          continue;
+        const bool seen = std::any_of(orientations.begin(), orientations.end(), [&](auto& e) {
+          return e.type == t && e.sx == ori.sx && e.sy == ori.sy && e.sz == ori.sz;
+        });
+        if (!seen) orientations.push_back(ori);
+      }
+    }
+  }
+}
+
+double LocalScore(const LocalCriteria& c, const BeamSearchParams& p) {
+  return p.w_base_supports * c.base_supports + p.w_sides_supported * c.sides_supported +
+         p.w_surface_support * c.surface_support + p.w_base_height * c.base_height +
+         p.w_volume * c.volume;
+}
+
+PalletState::PalletState(const Problem& problem)
+    : maps_(problem.order->pallet.length_mm, problem.order->pallet.width_mm,
+            problem.params.resolution_mm),
+      max_load_weight_g_(problem.order->pallet.max_load_weight_g) {
+  for (const CaseType& c : problem.order->case_types) remaining_.push_back(c.quantity);
+}
+
+double PalletState::WeightMap(int i, int j) const {
+  const int32_t d = maps_.drop_index(i, j);
+  if (d != FeatureMaps::kDeck) return boxes_[d].capacity_g;
+  if (max_load_weight_g_ == 0) return kUnlimited;
+  return static_cast<double>(max_load_weight_g_ - total_weight_g_);
+}
+
+void PalletState::FindSupports(const Box& fp, std::vector<Support>& out) const {
+  out.clear();
+  if (fp.z == 0) {
+    out.push_back({FeatureMaps::kDeck, fp.base_area()});
+    return;
+  }
+  for (int32_t k : visible_) {
+    const Box& b = boxes_[k].box;
+    if (b.max_z() != fp.z) continue;
+    const int64_t a = FootprintOverlap(fp, b);
+    if (a > 0) out.push_back({k, a});
+  }
+}
+
+template <typename Fn>
+bool PalletState::ForEachLoadIncrement(int64_t weight_g, const std::vector<Support>& supports,
+                                       Fn&& fn) const {
+  // Supporters always have lower indices than the boxes on them, so taking
+  // the highest pending index first sees every contribution to it.
+  std::map<int32_t, double, std::greater<>> pending;
+  auto spread = [&](double load, const std::vector<Support>& under) {
+    int64_t total = 0;
+    for (const Support& s : under) total += s.area_mm2;
+    for (const Support& s : under)
+      if (s.index != FeatureMaps::kDeck) pending[s.index] += load * s.area_mm2 / total;
+  };
+  spread(static_cast<double>(weight_g), supports);
+  while (!pending.empty()) {
+    auto [k, load] = *pending.begin();
+    pending.erase(pending.begin());
+    if (!fn(k, load)) return false;
+    spread(load, boxes_[k].supports);
+  }
+  return true;
+}
+
+bool PalletState::LoadFits(int64_t weight_g, const std::vector<Support>& supports) const {
+  return ForEachLoadIncrement(weight_g, supports, [&](int32_t k, double load) {
+    return load <= boxes_[k].capacity_g + 1e-6;
+  });
+}
+
+void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
+                                  Scratch& s) const {
+  const Pallet& pal = problem.order->pallet;
+  const BeamSearchParams& p = problem.params;
+  const CaseType& ct = problem.order->case_types[o.type];
+  const int r = maps_.resolution(), nx = maps_.nx(), ny = maps_.ny();
+  const int fx = static_cast<int>((o.sx + r - 1) / r), fy = static_cast<int>((o.sy + r - 1) / r);
+  const int ni = static_cast<int>((pal.length_mm - o.sx) / r) + 1;
+  const int nj = static_cast<int>((pal.width_mm - o.sy) / r) + 1;
+  const int vrows = ny - fy + 1, zcols = nx - fx + 1;
+  const int32_t* h = maps_.heights().data();
+
+  // Separable sliding maxima of the height map: v = max over fy cells along
+  // y, z = max over the footprint (the drop height), r = max over fx cells
+  // along x. v and r beside the footprint tell whether a side touches.
+  s.v.resize(static_cast<size_t>(nx) * vrows);
+  s.z.resize(static_cast<size_t>(zcols) * vrows);
+  s.r.resize(static_cast<size_t>(zcols) * ny);
+  for (int i = 0; i < nx; ++i) SlidingMax(h + i * ny, ny, 1, fy, &s.v[i * vrows], 1, s.slide);
+  for (int j = 0; j < vrows; ++j) SlidingMax(&s.v[j], nx, vrows, fx, &s.z[j], vrows, s.slide);
+  for (int j = 0; j < ny; ++j) SlidingMax(h + j, nx, ny, fx, &s.r[j], ny, s.slide);
+
+  double largest_volume = 0;
+  for (const Orientation& e : problem.orientations)
+    if (remaining_[e.type] > 0)
+      largest_volume = std::max(largest_volume, static_cast<double>(e.sx * e.sy * e.sz));
+  const double volume_criterion = static_cast<double>(o.sx * o.sy * o.sz) / largest_volume;
+  const double base_area = static_cast<double>(o.sx * o.sy);
+  const double surface = base_area + 2.0 * static_cast<double>((o.sx + o.sy) * o.sz);
+
+  // Side contact (mm²) of the strip of cells beside a side: column `col`
+  // (x side) or row `row` (y side), against the box's height range.
+  auto column_contact = [&](int col, int j0, int64_t y, int32_t z) {
+    int64_t a = 0;
+    for (int j = j0; j < j0 + fy; ++j)
+      a += CellSpan(j, r, y, y + o.sy) * std::clamp<int64_t>(h[col * ny + j] - z, 0, o.sz);
+    return a;
+  };
+  auto row_contact = [&](int row, int i0, int64_t x, int32_t z) {
+    int64_t a = 0;
+    for (int i = i0; i < i0 + fx; ++i)
+      a += CellSpan(i, r, x, x + o.sx) * std::clamp<int64_t>(h[i * ny + row] - z, 0, o.sz);
+    return a;
+  };
+
+  s.candidates.clear();
+  for (int i = 0; i < ni; ++i) {
+    for (int j = 0; j < nj; ++j) {
+      const int32_t z = s.z[i * vrows + j];
+      if (z + o.sz > pal.max_load_height_mm) continue;
+      // Pruning: the drop must touch something (a box above its base or the
+      // pallet bounds) on an x side and on a y side. A drop touching nothing
+      // along an axis scores lower on both side criteria than the drop slid
+      // along that axis until it touches.
+      const bool at_left = i == 0, at_right = i + fx >= nx;
+      const bool at_front = j == 0, at_back = j + fy >= ny;
+      const bool left = at_left || s.v[(i - 1) * vrows + j] > z;
+      const bool right = at_right || s.v[(i + fx) * vrows + j] > z;
+      const bool front = at_front || s.r[i * ny + j - 1] > z;
+      const bool back = at_back || s.r[i * ny + j + fy] > z;
+      if (!(left || right) || !(front || back)) continue;
+
+      const int64_t x = static_cast<int64_t>(i) * r, y = static_cast<int64_t>(j) * r;
+      const Box fp{x, y, z, o.sx, o.sy, o.sz};
+      FindSupports(fp, s.supports);
+      int64_t contact = 0;
+      bool e_left = false, e_right = false, e_front = false, e_back = false;
+      bool q[4] = {false, false, false, false};  // (-,-) (+,-) (-,+) (+,+)
+      const double cx = x + o.sx / 2.0, cy = y + o.sy / 2.0;
+      const double mx = p.com_margin_fraction * o.sx, my = p.com_margin_fraction * o.sy;
+      int base_supports = 0;
+      bool load_ok = true;
+      for (const Support& sup : s.supports) contact += sup.area_mm2;
+      if (contact == 0) continue;
+      for (const Support& sup : s.supports) {
+        Box c = fp;  // the contact rectangle
+        if (sup.index != FeatureMaps::kDeck) {
+          const Box& b = boxes_[sup.index].box;
+          c.x = std::max(fp.x, b.x);
+          c.y = std::max(fp.y, b.y);
+          c.size_x = std::min(fp.max_x(), b.max_x()) - c.x;
+          c.size_y = std::min(fp.max_y(), b.max_y()) - c.y;
+          const double share = static_cast<double>(ct.weight_g) * sup.area_mm2 / contact;
+          if (share > boxes_[sup.index].capacity_g + 1e-6) load_ok = false;
+        }
+        e_left |= c.x == fp.x;
+        e_right |= c.max_x() == fp.max_x();
+        e_front |= c.y == fp.y;
+        e_back |= c.max_y() == fp.max_y();
+        const bool lo_x = c.x <= cx - mx, hi_x = c.max_x() >= cx + mx;
+        const bool lo_y = c.y <= cy - my, hi_y = c.max_y() >= cy + my;
+        q[0] |= lo_x && lo_y;
+        q[1] |= hi_x && lo_y;
+        q[2] |= lo_x && hi_y;
+        q[3] |= hi_x && hi_y;
+        if (sup.area_mm2 >= p.base_support_min_fraction * base_area) ++base_supports;
+      }
+      if (!load_ok) continue;
+      if (contact < p.min_base_support_fraction * base_area) continue;
+      if (!((e_left && e_right) || (e_front && e_back))) continue;  // two opposite edges
+      if (!(q[0] && q[1] && q[2] && q[3])) continue;                // centre of mass over support
+
+      // A side at the pallet bounds touches over its whole face.
+      const int64_t x_face = o.sy * o.sz, y_face = o.sx * o.sz;
+      int64_t side_area = 0;
+      side_area += at_left ? x_face : left ? column_contact(i - 1, j, y, z) : 0;
+      side_area += at_right ? x_face : right ? column_contact(i + fx, j, y, z) : 0;
+      side_area += at_front ? y_face : front ? row_contact(j - 1, i, x, z) : 0;
+      side_area += at_back ? y_face : back ? row_contact(j + fy, i, x, z) : 0;
+      const int sides = left + right + front + back;
+
+      Candidate cand;
+      cand.i = i;
+      cand.j = j;
+      cand.z = z;
+      cand.criteria.base_supports = std::min(1.0, base_supports / 4.0);
+      cand.criteria.sides_supported = sides / 4.0;
+      cand.criteria.surface_support = std::min(1.0, (contact + side_area) / surface);
+      cand.criteria.base_height =
+          static_cast<double>(pal.max_load_height_mm - z) / pal.max_load_height_mm;
+      cand.criteria.volume = volume_criterion;
+      cand.score = LocalScore(cand.criteria, p);
+      s.candidates.push_back(cand);
+    }
+  }
+}
+
+void PalletState::FindDrops(const Problem& problem, int orientation, int k_local, Scratch& s,
+                            std::vector<Drop>& out) const {
+  const Orientation& o = problem.orientations[orientation];
+  if (remaining_[o.type] == 0) return;
+  const CaseType& ct = problem.order->case_types[o.type];
+  const Pallet& pal = problem.order->pallet;
+  if (pal.max_load_weight_g > 0 && total_weight_g_ + ct.weight_g > pal.max_load_weight_g) return;
+  EvaluateDropMap(problem, o, s);
+  std::sort(s.candidates.begin(), s.candidates.end(), [](const Candidate& a, const Candidate& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return a.i != b.i ? a.i < b.i : a.j < b.j;
+  });
+  const int r = maps_.resolution();
+  const int half_x = std::max<int>(1, static_cast<int>(o.sx / r / 2));
+  const int half_y = std::max<int>(1, static_cast<int>(o.sy / r / 2));
+  std::vector<std::pair<int, int>> chosen;
+  for (const Candidate& c : s.candidates) {
+    if (static_cast<int>(chosen.size()) >= k_local) break;
+    // Suppression: nothing within half a box of a chosen drop.
+    const bool near = std::any_of(chosen.begin(), chosen.end(), [&](auto& ch) {
+      return std::abs(ch.first - c.i) < half_x && std::abs(ch.second - c.j) < half_y;
+    });
+    if (near) continue;
+    Drop d;
+    d.orientation = orientation;
+    d.type = o.type;
+    d.box = Box{static_cast<int64_t>(c.i) * r, static_cast<int64_t>(c.j) * r, c.z, o.sx, o.sy, o.sz};
+    FindSupports(d.box, d.supports);
+    if (problem.params.drop_filter) {
+      std::vector<Box> placed;
+      placed.reserve(boxes_.size());
+      for (const PlacedBox& b : boxes_) placed.push_back(b.box);
+      if (!problem.params.drop_filter(placed, d.box)) continue;
+    }
+    if (!LoadFits(ct.weight_g, d.supports)) continue;
+    d.criteria = c.criteria;
+    d.local_score = c.score;
+    chosen.emplace_back(c.i, c.j);
+    out.push_back(std::move(d));
+  }
+}
+
+double PalletState::GlobalScore(const Problem& problem) const {
+  if (boxes_.empty()) return 0;
+  const double density = static_cast<double>(volume_) / bounds_.volume();
+  const double support = static_cast<double>(support_count_) / boxes_.size();
+  return problem.params.w_density * density + support / problem.params.support_divisor;
+}
+
+double PalletState::GlobalScoreWith(const Problem& problem, const Drop& d) const {
+  const Box b = boxes_.empty() ? d.box : BoundingBox(bounds_, d.box);
+  const double density = static_cast<double>(volume_ + d.box.volume()) / b.volume();
+  const double support =
+      static_cast<double>(support_count_ + d.supports.size()) / (boxes_.size() + 1);
+  return problem.params.w_density * density + support / problem.params.support_divisor;
+}
+
+uint64_t PalletState::HashWith(const Drop& d) const {
+  return hash_ ^ BoxKey(d.type, d.box);
+}
+
+void PalletState::Apply(const Problem& problem, const Drop& d) {
+  const Orientation& o = problem.orientations[d.orientation];
+  const CaseType& ct = problem.order->case_types[o.type];
+  ForEachLoadIncrement(ct.weight_g, d.supports, [&](int32_t k, double load) {
+    boxes_[k].capacity_g -= load;
+    return true;
+  });
+  const int32_t index = static_cast<int32_t>(boxes_.size());
+  PlacedBox pb;
+  pb.box = d.box;
+  pb.orientation = d.orientation;
+  pb.weight_g = ct.weight_g;
+  pb.capacity_g = ct.max_load_on_top_g > 0 ? static_cast<double>(ct.max_load_on_top_g) : kUnlimited;
+  pb.supports = d.supports;
+  boxes_.push_back(std::move(pb));
+  int32_t cells = 0;
+  maps_.AddBox(index, d.box, [&](int32_t old) {
+    if (old != FeatureMaps::kDeck) --visible_cells_[old];
+    ++cells;
+  });
+  visible_cells_.push_back(cells);
+  std::erase_if(visible_, [&](int32_t k) { return visible_cells_[k] == 0; });
+  visible_.push_back(index);
+
+  bounds_ = boxes_.size() == 1 ? d.box : BoundingBox(bounds_, d.box);
+  --remaining_[o.type];
+  volume_ += d.box.volume();
+  total_weight_g_ += ct.weight_g;
+  support_count_ += static_cast<int64_t>(d.supports.size());
+  hash_ ^= BoxKey(d.type, d.box);
+}
+
+}  // namespace palletplan::internal

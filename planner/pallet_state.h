@@ -1,0 +1,145 @@
+// The search state of the pallet beam search (Schuster et al. §III-B..F):
+// feature maps, the boxes placed so far, and the local search over drop maps.
+// Internal to the planner; PlanPallet() (pallet_planner.h) is the entry point.
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "planner/feature_maps.h"
+#include "planner/order.h"
+#include "planner/pallet_planner.h"
+
+namespace palletplan::internal {
+
+inline constexpr double kUnlimited = std::numeric_limits<double>::infinity();
+
+// One way to put a case type down: which of its sides is up, turned 90° about
+// the vertical or not, and the extents that gives.
+struct Orientation {
+  int type = 0;
+  Side up = Side::kHeight;
+  bool turned = false;
+  int64_t sx = 0, sy = 0, sz = 0;
+};
+
+// What does not change during a search: the order, its orientations (one
+// drop map each), the parameters.
+struct Problem {
+  const Order* order = nullptr;
+  BeamSearchParams params;
+  std::vector<Orientation> orientations;  // distinct extents per type
+  explicit Problem(const Order& o, const BeamSearchParams& p);
+};
+
+struct Support {
+  int32_t index = FeatureMaps::kDeck;  // supporting box, or the deck
+  int64_t area_mm2 = 0;                // contact area with the base
+};
+
+// The five local criteria of §III-F, each normalised to [0, 1].
+struct LocalCriteria {
+  double base_supports = 0;    // supporters under >= 25 % of the base, / 4
+  double sides_supported = 0;  // sides touching a box or the pallet bounds, / 4
+  double surface_support = 0;  // share of base + side area touching
+  double base_height = 0;      // (max height - base height) / max height
+  double volume = 0;           // volume / largest remaining box volume
+};
+double LocalScore(const LocalCriteria& c, const BeamSearchParams& p);
+
+// A candidate drop found by the local search.
+struct Drop {
+  int orientation = 0;
+  int type = 0;
+  Box box;
+  double local_score = 0;
+  LocalCriteria criteria;
+  std::vector<Support> supports;
+};
+
+struct PlacedBox {
+  Box box;
+  int orientation = 0;
+  int64_t weight_g = 0;
+  double capacity_g = kUnlimited;  // weight that may still be put on it (g)
+  std::vector<Support> supports;     // what it stands on
+};
+
+// A valid position in a drop map, before the k_local best are chosen.
+struct Candidate {
+  double score;
+  int i, j;
+  int32_t z;
+  LocalCriteria criteria;
+};
+
+// Scratch buffers reused across drop maps (one per search thread).
+struct Scratch {
+  std::vector<int32_t> v, z, r, slide;
+  std::vector<Candidate> candidates;
+  std::vector<Support> supports;
+};
+
+class PalletState {
+ public:
+  explicit PalletState(const Problem& problem);
+
+  // Local search, §III-E: evaluates the drop map of one orientation and
+  // appends up to k_local valid drops with the best LocalScore, suppressing
+  // the neighbourhood of each chosen one so the candidates differ.
+  // Every appended drop satisfies all hard constraints of §III-C.
+  void FindDrops(const Problem& problem, int orientation, int k_local, Scratch& scratch,
+                 std::vector<Drop>& out) const;
+
+  // GlobalScore (eq. 1) and dedupe key of this state with `drop` added,
+  // without building that state.
+  double GlobalScoreWith(const Problem& problem, const Drop& drop) const;
+  uint64_t HashWith(const Drop& drop) const;
+  double GlobalScore(const Problem& problem) const;
+
+  // Adds the drop: feature maps updated around the new box, loads passed to
+  // the boxes below. REQUIRES: `drop` came from FindDrops on this state.
+  void Apply(const Problem& problem, const Drop& drop);
+
+  const std::vector<PlacedBox>& boxes() const { return boxes_; }
+  const std::vector<int64_t>& remaining() const { return remaining_; }
+  const FeatureMaps& maps() const { return maps_; }
+  uint64_t hash() const { return hash_; }
+  int64_t total_weight_g() const { return total_weight_g_; }
+  // The weight map of §III-B: weight that may still be added in cell (i, j)
+  // (the capacity of the topmost box there, or of the deck).
+  double WeightMap(int i, int j) const;
+
+  // True when `weight_g` can be added on `supports` without any box below
+  // (directly or through others) carrying more than its max load on top.
+  bool LoadFits(int64_t weight_g, const std::vector<Support>& supports) const;
+
+ private:
+  // Fills scratch.candidates with every position of the drop map that meets
+  // the hard constraints checked locally (all but the load carried through
+  // boxes further down, which LoadFits checks for the chosen ones).
+  void EvaluateDropMap(const Problem& problem, const Orientation& o, Scratch& scratch) const;
+  // The boxes under `footprint` whose top is at footprint.z, with contact
+  // areas (or the deck at z = 0).
+  void FindSupports(const Box& footprint, std::vector<Support>& out) const;
+  // Walks the load increment of `weight_g` put on `supports` down through the
+  // boxes below, calling fn(box index, increment in g) once per box, highest
+  // index first; stops early when fn returns false. Returns false if it did.
+  template <typename Fn>
+  bool ForEachLoadIncrement(int64_t weight_g, const std::vector<Support>& supports, Fn&& fn) const;
+
+  FeatureMaps maps_;
+  std::vector<PlacedBox> boxes_;
+  std::vector<int32_t> visible_cells_;  // per box: cells where it is topmost
+  std::vector<int32_t> visible_;        // boxes with visible cells
+  std::vector<int64_t> remaining_;      // boxes left per case type
+  int64_t max_load_weight_g_ = 0;       // the pallet's, 0 = no limit
+  int64_t volume_ = 0;
+  int64_t total_weight_g_ = 0;
+  int64_t support_count_ = 0;           // sum over boxes of their supporters
+  Box bounds_;                          // bounding box of the stack
+  uint64_t hash_ = 0;
+};
+
+}  // namespace palletplan::internal

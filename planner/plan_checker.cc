@@ -1,0 +1,171 @@
+#include "planner/plan_checker.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "planner/metrics.h"
+
+namespace palletplan {
+namespace {
+
+struct Point {
+  double x, y;
+};
+
+double Cross(const Point& o, const Point& a, const Point& b) {
+  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
+}
+
+// Convex hull, counter-clockwise (Andrew's monotone chain).
+std::vector<Point> ConvexHull(std::vector<Point> pts) {
+  std::sort(pts.begin(), pts.end(),
+            [](const Point& a, const Point& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
+  if (pts.size() < 3) return pts;
+  std::vector<Point> hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && Cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
+    hull[k++] = pts[i - 1];
+  }
+  hull.resize(k - 1);
+  return hull;
+}
+
+// Signed distance of p inside the convex polygon (negative when outside).
+double DepthInside(const std::vector<Point>& hull, const Point& p) {
+  if (hull.size() < 3) return -1;
+  double depth = INFINITY;
+  for (size_t i = 0; i < hull.size(); ++i) {
+    const Point& a = hull[i];
+    const Point& b = hull[(i + 1) % hull.size()];
+    const double len = std::hypot(b.x - a.x, b.y - a.y);
+    depth = std::min(depth, Cross(a, b, p) / len);
+  }
+  return depth;
+}
+
+bool OrientationAllowed(const CaseType& c, const Box& b) {
+  for (int s = 0; s < 3; ++s) {
+    if (!c.allowed_up[s]) continue;
+    const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
+    if (b.size_z == u.h &&
+        ((b.size_x == u.a && b.size_y == u.b) || (b.size_x == u.b && b.size_y == u.a)))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
+                                   const CheckOptions& options) {
+  std::vector<std::string> errors;
+  const Pallet& pal = order.pallet;
+  const auto& pl = plan.placements;
+  const size_t n = pl.size();
+  auto name = [&](size_t i) { return absl::StrCat("placement ", i, " (seq ", pl[i].seq, ")"); };
+
+  std::map<std::string, int> type_of;
+  for (size_t t = 0; t < order.case_types.size(); ++t) type_of[order.case_types[t].sku] = t;
+
+  // Sequence numbers 1..n, each once.
+  std::vector<int> seqs;
+  for (const Placement& p : pl) seqs.push_back(p.seq);
+  std::sort(seqs.begin(), seqs.end());
+  for (size_t i = 0; i < n; ++i)
+    if (seqs[i] != static_cast<int>(i) + 1) {
+      errors.push_back("seq: must be 1..n, each once");
+      break;
+    }
+
+  int64_t total_weight = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Box& b = pl[i].box;
+    if (b.size_x <= 0 || b.size_y <= 0 || b.size_z <= 0)
+      errors.push_back(name(i) + ": extents must be > 0");
+    if (b.x < 0 || b.y < 0 || b.z < 0 || b.max_x() > pal.length_mm || b.max_y() > pal.width_mm)
+      errors.push_back(name(i) + ": outside the pallet");
+    if (b.max_z() > pal.max_load_height_mm) errors.push_back(name(i) + ": above max load height");
+    auto t = type_of.find(pl[i].sku);
+    if (t == type_of.end()) {
+      errors.push_back(name(i) + ": unknown sku " + pl[i].sku);
+    } else if (!OrientationAllowed(order.case_types[t->second], b)) {
+      errors.push_back(name(i) + ": orientation not allowed for sku " + pl[i].sku);
+    }
+    total_weight += pl[i].weight_g;
+    for (size_t j = i + 1; j < n; ++j)
+      if (Interpenetrate(b, pl[j].box))
+        errors.push_back(absl::StrCat(name(i), " and ", name(j), ": overlap"));
+  }
+  if (pal.max_load_weight_g > 0 && total_weight > pal.max_load_weight_g)
+    errors.push_back("pallet: max load weight exceeded");
+
+  // Support from below: the deck, or boxes whose top is at the base; the
+  // centre of mass inside the convex hull of the contact rectangles.
+  std::vector<std::vector<std::pair<size_t, int64_t>>> supporters(n);
+  for (size_t i = 0; i < n; ++i) {
+    const Box& b = pl[i].box;
+    if (b.z == 0) continue;
+    std::vector<Point> corners;
+    for (size_t j = 0; j < n; ++j) {
+      const Box& s = pl[j].box;
+      const int64_t area = FootprintOverlap(b, s);
+      if (j == i || s.max_z() != b.z || area == 0) continue;
+      supporters[i].push_back({j, area});
+      if (pl[j].seq >= pl[i].seq)
+        errors.push_back(absl::StrCat(name(i), ": loaded before its support ", name(j)));
+      const double x0 = std::max(b.x, s.x), x1 = std::min(b.max_x(), s.max_x());
+      const double y0 = std::max(b.y, s.y), y1 = std::min(b.max_y(), s.max_y());
+      corners.insert(corners.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}});
+    }
+    if (supporters[i].empty()) {
+      errors.push_back(name(i) + ": not supported from below");
+      continue;
+    }
+    const Point com{b.x + b.size_x / 2.0, b.y + b.size_y / 2.0};
+    const double margin = options.com_margin_fraction * std::min(b.size_x, b.size_y);
+    if (DepthInside(ConvexHull(corners), com) < margin - 1e-9)
+      errors.push_back(name(i) + ": centre of mass not over its support");
+  }
+
+  // Load on top, weight spread over the supporters by contact area, from the
+  // top of the stack down.
+  std::vector<size_t> by_height(n);
+  std::iota(by_height.begin(), by_height.end(), 0);
+  std::sort(by_height.begin(), by_height.end(),
+            [&](size_t a, size_t b) { return pl[a].box.z > pl[b].box.z; });
+  std::vector<double> load(n, 0.0);
+  for (size_t i : by_height) {
+    auto t = type_of.find(pl[i].sku);
+    if (t != type_of.end()) {
+      const int64_t limit = order.case_types[t->second].max_load_on_top_g;
+      if (limit > 0 && load[i] > limit + 1.0)
+        errors.push_back(absl::StrCat(name(i), ": carries ", load[i] / 1000.0, " kg, limit ",
+                                      limit / 1000.0, " kg"));
+    }
+    int64_t area = 0;
+    for (auto [j, a] : supporters[i]) area += a;
+    for (auto [j, a] : supporters[i])
+      load[j] += (load[i] + pl[i].weight_g) * static_cast<double>(a) / area;
+  }
+
+  if (options.check_counts) {
+    std::map<std::string, int64_t> count;
+    for (const Placement& p : pl) ++count[p.sku];
+    for (const Unplaced& u : plan.unplaced) count[u.sku] += u.quantity;
+    for (const CaseType& c : order.case_types)
+      if (count[c.sku] != c.quantity)
+        errors.push_back(absl::StrCat("sku ", c.sku, ": ", count[c.sku],
+                                      " placed + unplaced, ordered ", c.quantity));
+  }
+  return errors;
+}
+
+}  // namespace palletplan
