@@ -1,0 +1,409 @@
+#include "planner/sequence/loading_sequence.h"
+
+#include <algorithm>
+#include <cctype>
+#include <queue>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+
+namespace palletplan::sequence {
+namespace {
+
+// Relation of two boxes a, b along one axis: +1 when a lies entirely on the
+// - side of b (arc a -> b in the comparability graph), -1 when b lies
+// entirely on the - side of a, 0 when their projections overlap.
+inline int AxisRelation(int64_t a0, int64_t a1, int64_t b0, int64_t b1) {
+  if (a1 <= b0) return 1;
+  if (b1 <= a0) return -1;
+  return 0;
+}
+
+struct Relation {
+  int x, y, z;
+};
+
+inline Relation Relate(const Box& a, const Box& b) {
+  return {AxisRelation(a.x, a.max_x(), b.x, b.max_x()), AxisRelation(a.y, a.max_y(), b.y, b.max_y()),
+          AxisRelation(a.z, a.max_z(), b.z, b.max_z())};
+}
+
+// One aggregated precedence graph of a robot model, described by how it is
+// made: orientation of the x and y comparability graphs (+1 = G, -1 = Ḡ), or
+// H_Y instead of both; G_Z always.
+struct GraphSpec {
+  ApproachSide approach;
+  int ox, oy;
+  bool hy;
+};
+
+std::vector<GraphSpec> Specs(RobotModel robot) {
+  switch (robot) {
+    case RobotModel::kOneSided:
+      return {{ApproachSide::kFrontRight, +1, +1, false}};
+    case RobotModel::kMultiSided:
+      // The order of §4: G_X+G_Y, G_X+Ḡ_Y, Ḡ_X+G_Y, Ḡ_X+Ḡ_Y (each + G_Z).
+      return {{ApproachSide::kFrontRight, +1, +1, false},
+              {ApproachSide::kBackRight, +1, -1, false},
+              {ApproachSide::kFrontLeft, -1, +1, false},
+              {ApproachSide::kBackLeft, -1, -1, false}};
+    case RobotModel::kTopFront:
+      return {{ApproachSide::kFront, 0, +1, true}};
+  }
+  return {{ApproachSide::kFrontRight, +1, +1, false}};
+}
+
+// The arc between a and b in the aggregated graph `g`, given their relation:
+// +1 = a -> b, -1 = b -> a, 0 = none (no graph has one, or they disagree).
+inline int Arc(const Relation& r, const GraphSpec& g) {
+  bool forward = false, backward = false;
+  auto add = [&](int d) {
+    forward |= d > 0;
+    backward |= d < 0;
+  };
+  if (g.hy) {
+    if (r.x == 0) add(r.y);  // H_Y: only boxes not joined in G_X
+  } else {
+    add(g.ox * r.x);
+    add(g.oy * r.y);
+  }
+  add(r.z);
+  return static_cast<int>(forward) - static_cast<int>(backward);
+}
+
+struct PeelResult {
+  bool complete = false;
+  std::vector<int> removal;             // vertices in the order numbered N, N-1, ...
+  std::vector<ApproachSide> approach;   // per vertex
+  std::vector<int> stuck;               // when !complete, ascending
+};
+
+// Algorithm 1 on `boxes` with the graphs of `specs`, never storing a graph:
+// out-degrees per graph, and the arcs into a removed vertex recomputed from
+// the boxes. O(N² · |specs|).
+PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& specs, TieBreak tie) {
+  const int n = static_cast<int>(boxes.size());
+  const int ng = static_cast<int>(specs.size());
+  PeelResult res;
+  res.approach.assign(n, ApproachSide::kUnknown);
+  std::vector<int> outdeg(static_cast<size_t>(ng) * n, 0);
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      const Relation r = Relate(boxes[i], boxes[j]);
+      if ((r.x | r.y | r.z) == 0) continue;  // overlapping (invalid) pair: no arcs
+      for (int g = 0; g < ng; ++g) {
+        const int a = Arc(r, specs[g]);
+        if (a > 0) ++outdeg[static_cast<size_t>(g) * n + i];
+        if (a < 0) ++outdeg[static_cast<size_t>(g) * n + j];
+      }
+    }
+  }
+  // Ready vertices (a sink in some graph) stay ready until numbered: removing
+  // vertices only removes arcs. Heap key: larger = numbered first.
+  std::priority_queue<int> ready;
+  auto key = [&](int v) { return tie == TieBreak::kKeepInputOrder ? v : -v; };
+  auto vertex = [&](int k) { return tie == TieBreak::kKeepInputOrder ? k : -k; };
+  std::vector<char> queued(n, 0);
+  for (int v = 0; v < n; ++v) {
+    for (int g = 0; g < ng; ++g) {
+      if (outdeg[static_cast<size_t>(g) * n + v] == 0) {
+        queued[v] = 1;
+        ready.push(key(v));
+        break;
+      }
+    }
+  }
+  std::vector<int> alive(n), pos(n);
+  for (int v = 0; v < n; ++v) alive[v] = pos[v] = v;
+  res.removal.reserve(n);
+  while (!alive.empty()) {
+    if (ready.empty()) {
+      res.stuck = alive;
+      std::sort(res.stuck.begin(), res.stuck.end());
+      return res;
+    }
+    const int v = vertex(ready.top());
+    ready.pop();
+    for (int g = 0; g < ng; ++g) {
+      if (outdeg[static_cast<size_t>(g) * n + v] == 0) {
+        res.approach[v] = specs[g].approach;
+        break;
+      }
+    }
+    res.removal.push_back(v);
+    // Swap-remove v from the alive list.
+    const int p = pos[v];
+    alive[p] = alive.back();
+    pos[alive[p]] = p;
+    alive.pop_back();
+    for (int u : alive) {
+      const Relation r = Relate(boxes[u], boxes[v]);
+      if ((r.x | r.y | r.z) == 0) continue;
+      for (int g = 0; g < ng; ++g) {
+        if (Arc(r, specs[g]) > 0 && --outdeg[static_cast<size_t>(g) * n + u] == 0 && !queued[u]) {
+          queued[u] = 1;
+          ready.push(key(u));
+        }
+      }
+    }
+  }
+  res.complete = true;
+  return res;
+}
+
+// A directed cycle of graph `g` inside `set`, where every vertex has an arc
+// of g to another vertex of `set` (the stuck set of Algorithm 1).
+std::vector<int> FindCycle(const std::vector<Box>& boxes, const std::vector<int>& set,
+                           const GraphSpec& g) {
+  std::vector<int> path;
+  std::vector<int> at(boxes.size(), -1);  // position in path
+  int cur = set.front();
+  while (at[cur] < 0) {
+    at[cur] = static_cast<int>(path.size());
+    path.push_back(cur);
+    int next = -1;
+    for (int w : set) {
+      if (w != cur && Arc(Relate(boxes[cur], boxes[w]), g) > 0) {
+        next = w;
+        break;
+      }
+    }
+    if (next < 0) return {};  // cannot happen for a stuck set
+    cur = next;
+  }
+  return std::vector<int>(path.begin() + at[cur], path.end());
+}
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+// ---- Digraph ----
+
+int Digraph::OutDegree(int v) const {
+  int d = 0;
+  for (int j = 0; j < n_; ++j) d += adj_[Index(v, j)];
+  return d;
+}
+
+int Digraph::ArcCount() const {
+  int c = 0;
+  for (uint8_t a : adj_) c += a;
+  return c;
+}
+
+Digraph Digraph::Reversed() const {
+  Digraph r(n_);
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      if (HasArc(i, j)) r.AddArc(j, i);
+  return r;
+}
+
+std::vector<std::pair<int, int>> Digraph::Arcs() const {
+  std::vector<std::pair<int, int>> arcs;
+  for (int i = 0; i < n_; ++i)
+    for (int j = 0; j < n_; ++j)
+      if (HasArc(i, j)) arcs.emplace_back(i, j);
+  return arcs;
+}
+
+Digraph ComparabilityGraph(const std::vector<Box>& boxes, Axis axis) {
+  const int n = static_cast<int>(boxes.size());
+  Digraph g(n);
+  auto lo = [axis](const Box& b) { return axis == Axis::kX ? b.x : axis == Axis::kY ? b.y : b.z; };
+  auto hi = [axis](const Box& b) {
+    return axis == Axis::kX ? b.max_x() : axis == Axis::kY ? b.max_y() : b.max_z();
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      if (i != j && hi(boxes[i]) <= lo(boxes[j])) g.AddArc(i, j);
+  return g;
+}
+
+Digraph HyGraph(const std::vector<Box>& boxes) {
+  const Digraph gx = ComparabilityGraph(boxes, Axis::kX);
+  const Digraph gy = ComparabilityGraph(boxes, Axis::kY);
+  Digraph h(gy.size());
+  for (auto [i, j] : gy.Arcs())
+    if (!gx.HasArc(i, j) && !gx.HasArc(j, i)) h.AddArc(i, j);
+  return h;
+}
+
+Digraph AggregatedPrecedenceGraph(const std::vector<const Digraph*>& graphs) {
+  const int n = graphs.empty() ? 0 : graphs.front()->size();
+  Digraph a(n);
+  for (int i = 0; i < n; ++i) {
+    for (int j = 0; j < n; ++j) {
+      bool some = false, reverse = false;
+      for (const Digraph* g : graphs) {
+        some |= g->HasArc(i, j);
+        reverse |= g->HasArc(j, i);
+      }
+      if (some && !reverse) a.AddArc(i, j);
+    }
+  }
+  return a;
+}
+
+std::vector<PrecedenceGraph> PrecedenceGraphs(const std::vector<Box>& boxes, RobotModel robot) {
+  const Digraph gz = ComparabilityGraph(boxes, Axis::kZ);
+  std::vector<PrecedenceGraph> out;
+  if (robot == RobotModel::kTopFront) {
+    const Digraph hy = HyGraph(boxes);
+    out.push_back({ApproachSide::kFront, AggregatedPrecedenceGraph({&hy, &gz})});
+    return out;
+  }
+  const Digraph gx = ComparabilityGraph(boxes, Axis::kX);
+  const Digraph gy = ComparabilityGraph(boxes, Axis::kY);
+  const Digraph gxr = gx.Reversed();
+  const Digraph gyr = gy.Reversed();
+  for (const GraphSpec& s : Specs(robot)) {
+    const Digraph* x = s.ox > 0 ? &gx : &gxr;
+    const Digraph* y = s.oy > 0 ? &gy : &gyr;
+    out.push_back({s.approach, AggregatedPrecedenceGraph({x, y, &gz})});
+  }
+  return out;
+}
+
+// ---- Sequencing ----
+
+std::string NotRobotPackable::Describe(const std::function<std::string(int)>& label) const {
+  auto name = [&](int i) { return label ? label(i) : std::to_string(i); };
+  constexpr size_t kMaxListed = 12;
+  auto list = [&](const std::vector<int>& v, const char* sep) {
+    std::vector<std::string> parts;
+    for (size_t k = 0; k < v.size() && k < kMaxListed; ++k) parts.push_back(name(v[k]));
+    std::string s = absl::StrJoin(parts, sep);
+    if (v.size() > kMaxListed) absl::StrAppend(&s, sep, "... (", v.size() - kMaxListed, " more)");
+    return s;
+  };
+  std::string s = absl::StrCat("not robot-packable (", RobotModelName(robot), "): ", blocked.size(),
+                               " boxes block each other from every side: ", list(blocked, ", "));
+  for (const Cycle& c : cycles) {
+    if (c.boxes.empty()) continue;
+    std::vector<int> closed = c.boxes;
+    closed.push_back(c.boxes.front());
+    absl::StrAppend(&s, "; ", ApproachSideName(c.approach), " cycle ", list(closed, " -> "));
+  }
+  return s;
+}
+
+SequenceResult Sequence(const std::vector<Box>& boxes, RobotModel robot, const SequenceOptions& options) {
+  const std::vector<GraphSpec> specs = Specs(robot);
+  PeelResult peel = Peel(boxes, specs, options.tie_break);
+  if (!peel.complete) {
+    NotRobotPackable proof;
+    proof.robot = robot;
+    proof.blocked = peel.stuck;
+    for (const GraphSpec& g : specs) proof.cycles.push_back({g.approach, FindCycle(boxes, peel.stuck, g)});
+    return proof;
+  }
+  LoadingSequence seq;
+  seq.robot = robot;
+  seq.order.assign(peel.removal.rbegin(), peel.removal.rend());
+  seq.approach = std::move(peel.approach);
+  return seq;
+}
+
+bool IsAccessible(const std::vector<Box>& placed, const Box& candidate, ApproachSide approach) {
+  GraphSpec spec{approach, 0, 0, false};
+  switch (approach) {
+    case ApproachSide::kUnknown: return false;
+    case ApproachSide::kFrontRight: spec.ox = +1, spec.oy = +1; break;
+    case ApproachSide::kBackRight: spec.ox = +1, spec.oy = -1; break;
+    case ApproachSide::kFrontLeft: spec.ox = -1, spec.oy = +1; break;
+    case ApproachSide::kBackLeft: spec.ox = -1, spec.oy = -1; break;
+    case ApproachSide::kFront: spec.oy = +1, spec.hy = true; break;
+  }
+  for (const Box& p : placed)
+    if (Arc(Relate(candidate, p), spec) > 0) return false;
+  return true;
+}
+
+// ---- Integration ----
+
+std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(RobotModel robot) {
+  return [specs = Specs(robot)](const std::vector<Box>& placed, const Box& candidate) {
+    const int ng = static_cast<int>(specs.size());
+    const int n = static_cast<int>(placed.size());
+    // Fast path: the candidate as the last box put down is free from some
+    // approach, so "placed in its order, then the candidate" is an order.
+    {
+      uint32_t blocked = 0;
+      const uint32_t all = (1u << ng) - 1;
+      for (int p = 0; p < n && blocked != all; ++p) {
+        const Relation r = Relate(candidate, placed[p]);
+        for (int g = 0; g < ng; ++g)
+          if (Arc(r, specs[g]) > 0) blocked |= 1u << g;
+      }
+      if (blocked != all) return true;
+    }
+    // Exact answer: only the boxes reachable from the candidate along arcs of
+    // any graph (those that, transitively, must come after it) can keep it
+    // from being numbered; every other placed box can be loaded before them,
+    // since `placed` is packable. Run Algorithm 1 on that set.
+    std::vector<Box> local{candidate};
+    std::vector<char> in(n, 0);
+    for (size_t head = 0; head < local.size(); ++head) {
+      const Box u = local[head];
+      for (int p = 0; p < n; ++p) {
+        if (in[p]) continue;
+        const Relation r = Relate(u, placed[p]);
+        for (int g = 0; g < ng; ++g) {
+          if (Arc(r, specs[g]) > 0) {
+            in[p] = 1;
+            local.push_back(placed[p]);
+            break;
+          }
+        }
+      }
+    }
+    return Peel(local, specs, TieBreak::kKeepInputOrder).complete;
+  };
+}
+
+absl::Status ApplySequence(Plan& plan, RobotModel robot) {
+  std::vector<int> by_seq(plan.placements.size());
+  for (size_t i = 0; i < by_seq.size(); ++i) by_seq[i] = static_cast<int>(i);
+  std::stable_sort(by_seq.begin(), by_seq.end(),
+                   [&](int a, int b) { return plan.placements[a].seq < plan.placements[b].seq; });
+  std::vector<Box> boxes;
+  boxes.reserve(by_seq.size());
+  for (int i : by_seq) boxes.push_back(plan.placements[i].box);
+  SequenceResult result = Sequence(boxes, robot, {TieBreak::kKeepInputOrder});
+  if (auto* proof = std::get_if<NotRobotPackable>(&result)) {
+    return absl::FailedPreconditionError(proof->Describe([&](int i) {
+      const Placement& p = plan.placements[by_seq[i]];
+      return absl::StrCat("seq ", p.seq, " (", p.sku, ")");
+    }));
+  }
+  const LoadingSequence& seq = std::get<LoadingSequence>(result);
+  std::vector<Placement> reordered;
+  reordered.reserve(boxes.size());
+  for (size_t k = 0; k < seq.order.size(); ++k) {
+    Placement p = plan.placements[by_seq[seq.order[k]]];
+    p.seq = static_cast<int>(k) + 1;
+    p.approach = seq.approach[seq.order[k]];
+    reordered.push_back(std::move(p));
+  }
+  plan.placements = std::move(reordered);
+  plan.robot = robot;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<RobotModel> ParseRobotModel(const std::string& name) {
+  const std::string u = Upper(name);
+  if (u == "ONE_SIDED" || u == "ROBOT_MODEL_ONE_SIDED") return RobotModel::kOneSided;
+  if (u == "MULTI_SIDED" || u == "ROBOT_MODEL_MULTI_SIDED") return RobotModel::kMultiSided;
+  if (u == "TOP_FRONT" || u == "ROBOT_MODEL_TOP_FRONT") return RobotModel::kTopFront;
+  return absl::InvalidArgumentError(
+      absl::StrCat("robot: must be one of ONE_SIDED, MULTI_SIDED, TOP_FRONT, got \"", name, "\""));
+}
+
+}  // namespace palletplan::sequence
