@@ -1,0 +1,111 @@
+#include "clients/palletctl/common.h"
+
+#include <chrono>
+#include <iostream>
+
+namespace palletplan::palletctl {
+
+const char kExitCodeHelp[] =
+    "Exit codes:\n"
+    "  0  stable plan / plan verified STABLE / server SERVING\n"
+    "  1  other error (server INTERNAL, cannot write a file, ...)\n"
+    "  2  bad command line\n"
+    "  3  invalid input: the input file is unreadable or invalid, or the server\n"
+    "     answered INVALID_ARGUMENT (the message names the field)\n"
+    "  4  a plan came back but is not stable: verdict UNSTABLE, or not verified\n"
+    "     although verification was asked for (the plan file is still written)\n"
+    "  5  server unreachable (UNAVAILABLE), deadline exceeded, or NOT_SERVING\n"
+    "  6  server busy or over a limit (RESOURCE_EXHAUSTED): retry later or split\n";
+
+std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  args.SetMaxSendMessageSize(64 << 20);
+  return grpc::CreateCustomChannel(global.server, grpc::InsecureChannelCredentials(), args);
+}
+
+void SetDeadline(grpc::ClientContext& context, double seconds) {
+  context.set_deadline(std::chrono::system_clock::now() +
+                       std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                           std::chrono::duration<double>(seconds)));
+}
+
+ExitCode ExitCodeForRpc(const grpc::Status& status) {
+  switch (status.error_code()) {
+    case grpc::StatusCode::OK:
+      return kOk;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE:
+    case grpc::StatusCode::FAILED_PRECONDITION:
+      return kInvalidInput;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      return kUnreachable;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED:
+      return kBusy;
+    default:
+      return kError;
+  }
+}
+
+std::string StatusCodeName(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return "OK";
+    case grpc::StatusCode::CANCELLED: return "CANCELLED";
+    case grpc::StatusCode::UNKNOWN: return "UNKNOWN";
+    case grpc::StatusCode::INVALID_ARGUMENT: return "INVALID_ARGUMENT";
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return "DEADLINE_EXCEEDED";
+    case grpc::StatusCode::NOT_FOUND: return "NOT_FOUND";
+    case grpc::StatusCode::ALREADY_EXISTS: return "ALREADY_EXISTS";
+    case grpc::StatusCode::PERMISSION_DENIED: return "PERMISSION_DENIED";
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return "RESOURCE_EXHAUSTED";
+    case grpc::StatusCode::FAILED_PRECONDITION: return "FAILED_PRECONDITION";
+    case grpc::StatusCode::ABORTED: return "ABORTED";
+    case grpc::StatusCode::OUT_OF_RANGE: return "OUT_OF_RANGE";
+    case grpc::StatusCode::UNIMPLEMENTED: return "UNIMPLEMENTED";
+    case grpc::StatusCode::INTERNAL: return "INTERNAL";
+    case grpc::StatusCode::UNAVAILABLE: return "UNAVAILABLE";
+    case grpc::StatusCode::DATA_LOSS: return "DATA_LOSS";
+    case grpc::StatusCode::UNAUTHENTICATED: return "UNAUTHENTICATED";
+    default: return "CODE_" + std::to_string(static_cast<int>(code));
+  }
+}
+
+namespace {
+
+void PrintErrorJson(const std::string& what, const std::string& code,
+                    const std::string& message, int exit_code) {
+  PrintJson({{"error", {{"what", what}, {"code", code}, {"message", message}}},
+             {"exit_code", exit_code}});
+}
+
+}  // namespace
+
+int ReportRpcError(const GlobalOptions& global, const std::string& what,
+                   const grpc::Status& status) {
+  const ExitCode code = ExitCodeForRpc(status);
+  std::cerr << "palletctl: " << what << ": " << StatusCodeName(status.error_code()) << ": "
+            << status.error_message() << "\n";
+  if (code == kUnreachable && status.error_code() == grpc::StatusCode::UNAVAILABLE) {
+    std::cerr << "palletctl: is palletd running on " << global.server
+              << "? (set the address with --server)\n";
+  }
+  if (global.json) {
+    PrintErrorJson(what, StatusCodeName(status.error_code()), status.error_message(), code);
+  }
+  return code;
+}
+
+int ReportLocalError(const GlobalOptions& global, const std::string& what,
+                     const absl::Status& status, ExitCode code) {
+  std::cerr << "palletctl: " << what << ": " << status.message() << "\n";
+  if (global.json) {
+    PrintErrorJson(what, std::string(absl::StatusCodeToString(status.code())),
+                   std::string(status.message()), code);
+  }
+  return code;
+}
+
+void PrintJson(const nlohmann::json& value) { std::cout << value.dump(2) << std::endl; }
+
+}  // namespace palletplan::palletctl

@@ -1,0 +1,87 @@
+// Shared pieces of palletctl's subcommands: global options, exit codes, the
+// channel to palletd, mapping of errors to exit codes, and output helpers.
+//
+// A subcommand lives in its own <name>_command.cc and is registered with one
+// line in main.cc (see the comment at kCommands there).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "CLI/CLI.hpp"
+#include "absl/status/status.h"
+#include "grpcpp/grpcpp.h"
+#include "nlohmann/json.hpp"
+
+namespace palletplan::palletctl {
+
+// palletctl's exit codes; documented in `palletctl --help` and README.md.
+// Stable: scripts depend on them.
+enum ExitCode : int {
+  kOk = 0,           // stable plan / plan verified STABLE / server SERVING
+  kError = 1,        // anything else: server INTERNAL, cannot write a file, ...
+  kUsage = 2,        // bad command line
+  kInvalidInput = 3, // input file unreadable or invalid, or server INVALID_ARGUMENT
+  kNotStable = 4,    // a plan came back but is UNSTABLE, or was not verified
+                     // although verification was asked for
+  kUnreachable = 5,  // server unreachable (UNAVAILABLE), deadline exceeded,
+                     // or health NOT_SERVING
+  kBusy = 6,         // server RESOURCE_EXHAUSTED: busy or over a limit
+};
+
+// The --help text listing the exit codes above.
+extern const char kExitCodeHelp[];
+
+// Options every subcommand shares; set on the top-level app (they may appear
+// before or after the subcommand name).
+struct GlobalOptions {
+  std::string server = "127.0.0.1:50051";
+  // Call deadline, s; <= 0 = the subcommand's default (DeadlineOr()).
+  double deadline_s = 0;
+  bool json = false;  // machine output on stdout instead of the summary
+
+  // The deadline to use for a call whose subcommand default is `default_s`.
+  double DeadlineOr(double default_s) const { return deadline_s > 0 ? deadline_s : default_s; }
+};
+
+// A registered subcommand: the CLI11 sub-app and what runs it (returns the
+// exit code). `run` is called once, after a successful parse, when `app`
+// was the subcommand given.
+struct Command {
+  CLI::App* app = nullptr;
+  std::function<int()> run;
+};
+
+// Signature of a subcommand's registration function: adds the sub-app to
+// `root`, binds its flags, returns the Command. `global` outlives the call
+// to run and is filled before it.
+using RegisterFn = Command (*)(CLI::App& root, const GlobalOptions& global);
+
+// A channel to `global.server` (insecure; 64 MiB message limit).
+std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global);
+
+// Sets the deadline of `context` to now + `seconds`.
+void SetDeadline(grpc::ClientContext& context, double seconds);
+
+// Exit code for a failed RPC (status not OK).
+ExitCode ExitCodeForRpc(const grpc::Status& status);
+
+// Prints a failed RPC to stderr ("palletctl: <what>: CODE: message", with a
+// hint for unreachable servers) and, with --json, an error object to stdout;
+// returns its exit code.
+int ReportRpcError(const GlobalOptions& global, const std::string& what,
+                   const grpc::Status& status);
+
+// Prints a local error (bad input file, cannot write) the same way; returns
+// `code`.
+int ReportLocalError(const GlobalOptions& global, const std::string& what,
+                     const absl::Status& status, ExitCode code);
+
+// Name of a grpc::StatusCode ("INVALID_ARGUMENT").
+std::string StatusCodeName(grpc::StatusCode code);
+
+// Prints `value` on stdout as one JSON document.
+void PrintJson(const nlohmann::json& value);
+
+}  // namespace palletplan::palletctl

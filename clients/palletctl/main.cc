@@ -1,0 +1,84 @@
+// palletctl: the operator's command line for palletd.
+//
+//   palletctl plan ORDER.json -o PLAN.json     plan a pallet (exit 0 = stable)
+//   palletctl verify PLAN.json --order ORDER.json
+//   palletctl health
+//
+// Command parsing lives here; each subcommand is one file <name>_command.cc
+// in this folder (compiled automatically) and one line in kCommands below.
+#include <iostream>
+
+#include "CLI/CLI.hpp"
+#include "clients/palletctl/common.h"
+
+namespace palletplan::palletctl {
+
+// ======================== SUBCOMMAND REGISTRATION ==========================
+// To add a subcommand (truss, sequence, submit|status|watch|cancel|result|
+// list, ...):
+//   1. write clients/palletctl/<name>_command.cc (any file ending in
+//      _command.cc here is compiled into palletctl, see clients/CMakeLists.txt)
+//      defining   Command Register<Name>Command(CLI::App& root,
+//                                              const GlobalOptions& global);
+//      which calls root.add_subcommand(...), binds its flags and returns
+//      {sub, run} where run() returns an ExitCode (common.h). Use
+//      MakeChannel/SetDeadline/ReportRpcError from common.h, the file helpers
+//      of server/plan_files.h, and honour global.json.
+//   2. add ONE line to the PALLETCTL_COMMANDS list below: X(<Name>)
+// Order of the list = order in --help.
+#define PALLETCTL_COMMANDS(X) \
+  X(Plan)                     \
+  X(Verify)                   \
+  X(Health)
+// ===========================================================================
+
+#define PALLETCTL_DECLARE(Name) \
+  Command Register##Name##Command(CLI::App& root, const GlobalOptions& global);
+PALLETCTL_COMMANDS(PALLETCTL_DECLARE)
+#undef PALLETCTL_DECLARE
+
+namespace {
+
+#define PALLETCTL_ENTRY(Name) &Register##Name##Command,
+constexpr RegisterFn kCommands[] = {PALLETCTL_COMMANDS(PALLETCTL_ENTRY)};
+#undef PALLETCTL_ENTRY
+
+int Main(int argc, char** argv) {
+  CLI::App app{
+      "palletctl: plan pallets and verify plans with a palletd server.\n"
+      "Files are the canonical protobuf JSON of the palletplan.v1 messages "
+      "(see FORMATS.md and proto/palletplan/v1/*.proto)."};
+  app.footer(kExitCodeHelp);
+  // Global options may also be given after the subcommand name.
+  app.fallthrough();
+  app.require_subcommand(1);
+
+  GlobalOptions global;
+  app.add_option("--server", global.server, "palletd address, HOST:PORT")
+      ->capture_default_str();
+  app.add_option("--deadline", global.deadline_s,
+                 "deadline of the call, s (default: plan 600, verify 300, health 5)")
+      ->check(CLI::PositiveNumber);
+  app.add_flag("--json", global.json,
+               "machine output: one JSON document on stdout instead of the summary");
+
+  std::vector<Command> commands;
+  for (RegisterFn reg : kCommands) commands.push_back(reg(app, global));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int cli_code = app.exit(e);  // prints help or the parse error
+    return cli_code == 0 ? kOk : kUsage;
+  }
+  for (const Command& command : commands) {
+    if (command.app->parsed()) return command.run();
+  }
+  std::cerr << app.help();
+  return kUsage;
+}
+
+}  // namespace
+}  // namespace palletplan::palletctl
+
+int main(int argc, char** argv) { return palletplan::palletctl::Main(argc, argv); }

@@ -1,0 +1,142 @@
+#include "clients/palletctl/summary.h"
+
+#include <cstdio>
+#include <string>
+
+#include "google/protobuf/util/json_util.h"
+
+namespace palletplan::palletctl {
+namespace {
+
+namespace v1 = palletplan::v1;
+
+std::string Fmt(const char* format, double value) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, value);
+  return buf;
+}
+
+const char* StopName(v1::StopReason reason) {
+  switch (reason) {
+    case v1::STOP_CANCELLED: return "cancelled";
+    case v1::STOP_DEADLINE: return "deadline / time limit";
+    default: return "";
+  }
+}
+
+void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
+                            const v1::Plan& plan) {
+  out << "verdict:        " << v1::Verdict_Name(v.verdict());
+  if (!v.reason().empty()) out << " (" << v.reason() << ")";
+  out << "\n";
+  if (v.verdict() == v1::NOT_RUN) return;
+  if (v.first_moved_index() >= 0) {
+    out << "first mover:    box " << v.first_moved_index();
+    if (v.first_moved_index() < plan.placements_size()) {
+      const v1::Placement& p = plan.placements(v.first_moved_index());
+      out << " (seq " << p.seq() << ", sku " << p.sku() << ")";
+    }
+    out << " at step " << v.first_moved_step() << "\n";
+  } else {
+    out << "first mover:    none (thresholds " << Fmt("%.3g", v.max_displacement_mm())
+        << " mm, " << Fmt("%.3g", v.max_rotation_deg()) << " deg)\n";
+  }
+  double max_disp = 0, max_rot = 0;
+  for (const v1::BoxMotion& b : v.boxes()) {
+    max_disp = std::max(max_disp, b.displacement_mm());
+    max_rot = std::max(max_rot, b.rotation_deg());
+  }
+  if (v.boxes_size() > 0) {
+    out << "largest motion: " << Fmt("%.2f", max_disp) << " mm, " << Fmt("%.2f", max_rot)
+        << " deg\n";
+  }
+  if (v.transport_size() > 0) {
+    out << "transport held:";
+    for (const v1::TransportResult& t : v.transport()) {
+      out << " " << t.direction() << " " << Fmt("%.2f", t.held_g()) << " g";
+    }
+    out << "\n";
+  }
+}
+
+}  // namespace
+
+ExitCode ExitCodeForPlan(const v1::Plan& plan, bool verify_requested) {
+  const v1::Verdict verdict = plan.verification().verdict();
+  if (verdict == v1::STABLE) return kOk;
+  if (verdict == v1::NOT_RUN && !verify_requested) return kOk;
+  return kNotStable;
+}
+
+ExitCode ExitCodeForVerification(const v1::Verification& verification) {
+  return verification.verdict() == v1::STABLE ? kOk : kNotStable;
+}
+
+void PrintPlanSummary(std::ostream& out, const v1::Plan& plan, double call_s) {
+  const v1::Metrics& m = plan.metrics();
+  out << "order:          " << (plan.order_id().empty() ? "(no id)" : plan.order_id()) << "\n";
+  out << "boxes stacked:  " << m.boxes_stacked() << " of " << m.boxes_ordered()
+      << " ordered\n";
+  for (const v1::Unplaced& u : plan.unplaced()) {
+    out << "  not placed:   " << u.quantity() << " x " << u.sku() << ": " << u.reason() << "\n";
+  }
+  out << "density:        " << Fmt("%.1f", 100.0 * m.stack_density()) << " %\n";
+  out << "avg support:    " << Fmt("%.2f", m.avg_box_support()) << "\n";
+  out << "face contacts:  " << Fmt("%.2f", m.avg_face_contacts()) << "\n";
+  if (m.stopped() != v1::STOP_NONE) {
+    out << "stopped early:  " << StopName(m.stopped()) << " (best plan so far)\n";
+  }
+  PrintVerificationLines(out, plan.verification(), plan);
+  out << "runtime:        planning " << Fmt("%.2f", m.runtime_s()) << " s (best k "
+      << m.best_k() << ")";
+  if (plan.verification().verdict() != v1::NOT_RUN) {
+    out << ", replay " << Fmt("%.2f", plan.verification().wall_s()) << " s";
+  }
+  out << ", call " << Fmt("%.2f", call_s) << " s\n";
+}
+
+void PrintVerificationSummary(std::ostream& out, const v1::Verification& v,
+                              const v1::Plan& plan, double call_s) {
+  out << "plan:           " << (plan.order_id().empty() ? "(no id)" : plan.order_id()) << ", "
+      << plan.placements_size() << " boxes\n";
+  PrintVerificationLines(out, v, plan);
+  out << "runtime:        replay " << Fmt("%.2f", v.wall_s()) << " s (simulated "
+      << Fmt("%.2f", v.simulated_s()) << " s), call " << Fmt("%.2f", call_s) << " s\n";
+}
+
+nlohmann::json ProtoToJson(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  options.always_print_primitive_fields = true;
+  std::string text;
+  if (!google::protobuf::util::MessageToJsonString(message, &text, options).ok()) {
+    return nlohmann::json::object();
+  }
+  return nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+}
+
+nlohmann::json VerificationSummaryJson(const v1::Verification& v, double call_s) {
+  v1::Verification brief = v;
+  brief.clear_boxes();
+  nlohmann::json out = {{"verification", ProtoToJson(brief)}, {"call_s", call_s}};
+  double max_disp = 0, max_rot = 0;
+  for (const v1::BoxMotion& b : v.boxes()) {
+    max_disp = std::max(max_disp, b.displacement_mm());
+    max_rot = std::max(max_rot, b.rotation_deg());
+  }
+  out["verification"]["largest_displacement_mm"] = max_disp;
+  out["verification"]["largest_rotation_deg"] = max_rot;
+  return out;
+}
+
+nlohmann::json PlanSummaryJson(const v1::Plan& plan, double call_s) {
+  nlohmann::json out = VerificationSummaryJson(plan.verification(), call_s);
+  out["order_id"] = plan.order_id();
+  out["metrics"] = ProtoToJson(plan.metrics());
+  nlohmann::json unplaced = nlohmann::json::array();
+  for (const v1::Unplaced& u : plan.unplaced()) unplaced.push_back(ProtoToJson(u));
+  out["unplaced"] = unplaced;
+  return out;
+}
+
+}  // namespace palletplan::palletctl

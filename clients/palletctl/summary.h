@@ -1,0 +1,38 @@
+// Human summaries and machine (JSON) summaries of plans and verification
+// reports, shared by the subcommands that print a plan (`plan`, and `result`
+// of the jobs).
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "clients/palletctl/common.h"
+#include "nlohmann/json.hpp"
+#include "palletplan/v1/pallet.pb.h"
+
+namespace palletplan::palletctl {
+
+// Exit code for a plan that came back: kOk when STABLE, or NOT_RUN because
+// verification was switched off (`verify_requested` false); kNotStable
+// otherwise.
+ExitCode ExitCodeForPlan(const palletplan::v1::Plan& plan, bool verify_requested);
+ExitCode ExitCodeForVerification(const palletplan::v1::Verification& verification);
+
+// A few lines: boxes stacked / ordered (and what was not placed), density,
+// avg support, face contacts, verdict, first box that moved, transport
+// figures, runtimes. `call_s` is the wall time of the RPC as the client saw it.
+void PrintPlanSummary(std::ostream& out, const palletplan::v1::Plan& plan, double call_s);
+void PrintVerificationSummary(std::ostream& out, const palletplan::v1::Verification& v,
+                              const palletplan::v1::Plan& plan, double call_s);
+
+// The same as JSON: {"order_id", "metrics": {...}, "unplaced": [...],
+// "verification": {... without the per-box list ...}, "call_s"} (message
+// parts in canonical protobuf JSON, snake_case, defaults included).
+nlohmann::json PlanSummaryJson(const palletplan::v1::Plan& plan, double call_s);
+nlohmann::json VerificationSummaryJson(const palletplan::v1::Verification& v, double call_s);
+
+// Canonical protobuf JSON of `message` (snake_case, defaults included) as a
+// json value.
+nlohmann::json ProtoToJson(const google::protobuf::Message& message);
+
+}  // namespace palletplan::palletctl
