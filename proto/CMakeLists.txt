@@ -7,6 +7,7 @@ find_package(gRPC CONFIG REQUIRED)
 # Every .proto of the package. Other services add their file here, one line.
 set(PALLETPLAN_PROTOS
   palletplan/v1/pallet.proto
+  palletplan/v1/jobs.proto
 )
 
 list(TRANSFORM PALLETPLAN_PROTOS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
