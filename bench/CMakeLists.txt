@@ -8,3 +8,6 @@ target_link_libraries(palletbench PRIVATE palletplan::pipeline palletplan::conve
 
 add_executable(replay_bench replay_bench.cc)
 target_link_libraries(replay_bench PRIVATE palletplan::physics nlohmann_json::nlohmann_json)
+
+add_executable(sequence_bench sequence_bench.cc)
+target_link_libraries(sequence_bench PRIVATE palletplan::sequence)

@@ -73,6 +73,42 @@ inline int Arc(const Relation& r, const GraphSpec& g) {
   return static_cast<int>(forward) - static_cast<int>(backward);
 }
 
+// The arcs of every graph of a model for each of the 27 relations of a pair
+// (a, b): bit g of forward[code] = arc a -> b in graph g, of backward[code]
+// = arc b -> a. code = 9 (x + 1) + 3 (y + 1) + (z + 1) of the Relation.
+struct ArcTable {
+  uint8_t forward[27] = {};
+  uint8_t backward[27] = {};
+  explicit ArcTable(const std::vector<GraphSpec>& specs) {
+    for (int c = 0; c < 27; ++c) {
+      const Relation r{c / 9 - 1, c / 3 % 3 - 1, c % 3 - 1};
+      for (size_t g = 0; g < specs.size(); ++g) {
+        const int a = Arc(r, specs[g]);
+        if (a > 0) forward[c] |= static_cast<uint8_t>(1u << g);
+        if (a < 0) backward[c] |= static_cast<uint8_t>(1u << g);
+      }
+    }
+  }
+};
+
+// Box coordinates as parallel arrays, so the pair loops stream through memory.
+struct Coords {
+  std::vector<int64_t> x0, x1, y0, y1, z0, z1;
+  explicit Coords(const std::vector<Box>& boxes) {
+    for (const Box& b : boxes) {
+      x0.push_back(b.x), x1.push_back(b.max_x()), y0.push_back(b.y), y1.push_back(b.max_y());
+      z0.push_back(b.z), z1.push_back(b.max_z());
+    }
+  }
+  // Relation code of the pair (a, b), see ArcTable.
+  int Code(int a, int b) const {
+    const int rx = static_cast<int>(x1[a] <= x0[b]) - static_cast<int>(x1[b] <= x0[a]);
+    const int ry = static_cast<int>(y1[a] <= y0[b]) - static_cast<int>(y1[b] <= y0[a]);
+    const int rz = static_cast<int>(z1[a] <= z0[b]) - static_cast<int>(z1[b] <= z0[a]);
+    return 9 * (rx + 1) + 3 * (ry + 1) + (rz + 1);
+  }
+};
+
 struct PeelResult {
   bool complete = false;
   std::vector<int> removal;             // vertices in the order numbered N, N-1, ...
@@ -82,21 +118,26 @@ struct PeelResult {
 
 // Algorithm 1 on `boxes` with the graphs of `specs`, never storing a graph:
 // out-degrees per graph, and the arcs into a removed vertex recomputed from
-// the boxes. O(N² · |specs|).
+// the boxes. O(N² · |specs|) with a small constant: one table lookup per pair.
 PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& specs, TieBreak tie) {
   const int n = static_cast<int>(boxes.size());
   const int ng = static_cast<int>(specs.size());
+  const ArcTable table(specs);
+  const Coords c(boxes);
   PeelResult res;
   res.approach.assign(n, ApproachSide::kUnknown);
+  // outdeg[v * ng + g]: arcs leaving v in graph g among the vertices left.
   std::vector<int> outdeg(static_cast<size_t>(ng) * n, 0);
   for (int i = 0; i < n; ++i) {
+    int* di = &outdeg[static_cast<size_t>(i) * ng];
     for (int j = i + 1; j < n; ++j) {
-      const Relation r = Relate(boxes[i], boxes[j]);
-      if ((r.x | r.y | r.z) == 0) continue;  // overlapping (invalid) pair: no arcs
+      const int code = c.Code(i, j);
+      const unsigned f = table.forward[code], b = table.backward[code];
+      if ((f | b) == 0) continue;
+      int* dj = &outdeg[static_cast<size_t>(j) * ng];
       for (int g = 0; g < ng; ++g) {
-        const int a = Arc(r, specs[g]);
-        if (a > 0) ++outdeg[static_cast<size_t>(g) * n + i];
-        if (a < 0) ++outdeg[static_cast<size_t>(g) * n + j];
+        di[g] += (f >> g) & 1;
+        dj[g] += (b >> g) & 1;
       }
     }
   }
@@ -106,13 +147,15 @@ PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& spe
   auto key = [&](int v) { return tie == TieBreak::kKeepInputOrder ? v : -v; };
   auto vertex = [&](int k) { return tie == TieBreak::kKeepInputOrder ? k : -k; };
   std::vector<char> queued(n, 0);
+  auto sink_graph = [&](int v) {
+    for (int g = 0; g < ng; ++g)
+      if (outdeg[static_cast<size_t>(v) * ng + g] == 0) return g;
+    return -1;
+  };
   for (int v = 0; v < n; ++v) {
-    for (int g = 0; g < ng; ++g) {
-      if (outdeg[static_cast<size_t>(g) * n + v] == 0) {
-        queued[v] = 1;
-        ready.push(key(v));
-        break;
-      }
+    if (sink_graph(v) >= 0) {
+      queued[v] = 1;
+      ready.push(key(v));
     }
   }
   std::vector<int> alive(n), pos(n);
@@ -126,12 +169,7 @@ PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& spe
     }
     const int v = vertex(ready.top());
     ready.pop();
-    for (int g = 0; g < ng; ++g) {
-      if (outdeg[static_cast<size_t>(g) * n + v] == 0) {
-        res.approach[v] = specs[g].approach;
-        break;
-      }
-    }
+    res.approach[v] = specs[sink_graph(v)].approach;
     res.removal.push_back(v);
     // Swap-remove v from the alive list.
     const int p = pos[v];
@@ -139,13 +177,16 @@ PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& spe
     pos[alive[p]] = p;
     alive.pop_back();
     for (int u : alive) {
-      const Relation r = Relate(boxes[u], boxes[v]);
-      if ((r.x | r.y | r.z) == 0) continue;
+      const unsigned f = table.forward[c.Code(u, v)];  // arcs u -> v
+      if (f == 0) continue;
+      int* du = &outdeg[static_cast<size_t>(u) * ng];
+      bool freed = false;
       for (int g = 0; g < ng; ++g) {
-        if (Arc(r, specs[g]) > 0 && --outdeg[static_cast<size_t>(g) * n + u] == 0 && !queued[u]) {
-          queued[u] = 1;
-          ready.push(key(u));
-        }
+        if ((f >> g) & 1) freed |= --du[g] == 0;
+      }
+      if (freed && !queued[u]) {
+        queued[u] = 1;
+        ready.push(key(u));
       }
     }
   }
@@ -328,20 +369,23 @@ bool IsAccessible(const std::vector<Box>& placed, const Box& candidate, Approach
 
 // ---- Integration ----
 
-std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(RobotModel robot) {
-  return [specs = Specs(robot)](const std::vector<Box>& placed, const Box& candidate) {
+std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(
+    RobotModel robot, const FilterOptions& options) {
+  const std::vector<GraphSpec> specs = Specs(robot);
+  return [specs, table = ArcTable(specs), limit = options.max_exact_boxes](
+             const std::vector<Box>& placed, const Box& candidate) {
     const int ng = static_cast<int>(specs.size());
     const int n = static_cast<int>(placed.size());
+    const unsigned all = (1u << ng) - 1;
+    auto code = [](const Box& a, const Box& b) {
+      const Relation r = Relate(a, b);
+      return 9 * (r.x + 1) + 3 * (r.y + 1) + (r.z + 1);
+    };
     // Fast path: the candidate as the last box put down is free from some
     // approach, so "placed in its order, then the candidate" is an order.
     {
-      uint32_t blocked = 0;
-      const uint32_t all = (1u << ng) - 1;
-      for (int p = 0; p < n && blocked != all; ++p) {
-        const Relation r = Relate(candidate, placed[p]);
-        for (int g = 0; g < ng; ++g)
-          if (Arc(r, specs[g]) > 0) blocked |= 1u << g;
-      }
+      unsigned blocked = 0;
+      for (int p = 0; p < n && blocked != all; ++p) blocked |= table.forward[code(candidate, placed[p])];
       if (blocked != all) return true;
     }
     // Exact answer: only the boxes reachable from the candidate along arcs of
@@ -353,15 +397,10 @@ std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(Rob
     for (size_t head = 0; head < local.size(); ++head) {
       const Box u = local[head];
       for (int p = 0; p < n; ++p) {
-        if (in[p]) continue;
-        const Relation r = Relate(u, placed[p]);
-        for (int g = 0; g < ng; ++g) {
-          if (Arc(r, specs[g]) > 0) {
-            in[p] = 1;
-            local.push_back(placed[p]);
-            break;
-          }
-        }
+        if (in[p] || table.forward[code(u, placed[p])] == 0) continue;
+        in[p] = 1;
+        local.push_back(placed[p]);
+        if (limit >= 0 && static_cast<int>(local.size()) > limit + 1) return false;  // over budget
       }
     }
     return Peel(local, specs, TieBreak::kKeepInputOrder).complete;
@@ -399,9 +438,9 @@ absl::Status ApplySequence(Plan& plan, RobotModel robot) {
 
 absl::StatusOr<RobotModel> ParseRobotModel(const std::string& name) {
   const std::string u = Upper(name);
-  if (u == "ONE_SIDED" || u == "ROBOT_MODEL_ONE_SIDED") return RobotModel::kOneSided;
-  if (u == "MULTI_SIDED" || u == "ROBOT_MODEL_MULTI_SIDED") return RobotModel::kMultiSided;
-  if (u == "TOP_FRONT" || u == "ROBOT_MODEL_TOP_FRONT") return RobotModel::kTopFront;
+  if (u == "ONE_SIDED" || u == "ROBOT_ONE_SIDED") return RobotModel::kOneSided;
+  if (u == "MULTI_SIDED" || u == "ROBOT_MULTI_SIDED") return RobotModel::kMultiSided;
+  if (u == "TOP_FRONT" || u == "ROBOT_TOP_FRONT") return RobotModel::kTopFront;
   return absl::InvalidArgumentError(
       absl::StrCat("robot: must be one of ONE_SIDED, MULTI_SIDED, TOP_FRONT, got \"", name, "\""));
 }

@@ -157,16 +157,25 @@ bool IsAccessible(const std::vector<Box>& placed, const Box& candidate, Approach
 
 // ---- Integration with the pallet planner ----
 
-// A drop filter for BeamSearchParams::drop_filter: true iff `placed` plus
-// `candidate` is still robot-packable for `robot` (in some order, not
-// necessarily the placement order).
+struct FilterOptions {
+  // Largest set R (below) the filter decides exactly; a candidate with a
+  // larger R is rejected without deciding (so a drop may be refused that
+  // some order could still build, never the reverse). < 0 = no limit.
+  int max_exact_boxes = 64;
+};
+
+// A drop filter for BeamSearchParams::drop_filter: true only if `placed`
+// plus `candidate` is still robot-packable for `robot` (in some order, not
+// necessarily the placement order), so a plan built through it always has a
+// loading sequence.
+// Decision: true at once when the candidate, put down last, is free from
+// some approach (O(N), the common case); otherwise Algorithm 1 on the set R
+// of placed boxes that transitively block the candidate (the exact answer
+// depends only on R): O(N·|R| + |R|²), false when |R| is over the budget.
 // REQUIRES: `placed` is robot-packable for `robot` (true when every drop went
-// through this filter). Cost: O(N) when the candidate is free from some
-// approach as the last box (the common case); otherwise O(N·|R| + |R|²) for
-// the set R of boxes that transitively block the candidate, where the exact
-// answer only depends on R. Stateless; safe to call from several threads.
+// through this filter). Stateless; safe to call from several threads.
 std::function<bool(const std::vector<Box>& placed, const Box& candidate)> RobotPackableFilter(
-    RobotModel robot);
+    RobotModel robot, const FilterOptions& options = {});
 
 // Reorders `plan.placements` into a loading order for `robot` (kept close to
 // the current seq), renumbers seq from 1, fills Placement::approach and sets
@@ -177,8 +186,9 @@ std::function<bool(const std::vector<Box>& placed, const Box& candidate)> RobotP
 // their cycles when no order exists; `plan` is then left unchanged.
 absl::Status ApplySequence(Plan& plan, RobotModel robot);
 
-// "ONE_SIDED" / "MULTI_SIDED" / "TOP_FRONT" (also accepted: lower case and
-// "one-sided", "multi-sided", "top-front"). INVALID_ARGUMENT otherwise.
+// "ONE_SIDED" / "MULTI_SIDED" / "TOP_FRONT" (also accepted: lower case,
+// "one-sided" etc., and the proto names "ROBOT_ONE_SIDED" etc.).
+// INVALID_ARGUMENT otherwise.
 absl::StatusOr<RobotModel> ParseRobotModel(const std::string& name);
 
 }  // namespace palletplan::sequence

@@ -557,9 +557,10 @@ TEST(SequenceTheorem2, Figure5VariantsAreNeverMultiSided) {
 
 TEST(SequenceFilter, AgreesWithSequenceOnEveryDrop) {
   std::mt19937 rng(99);
-  int rejected = 0, accepted_not_last = 0;
+  int rejected = 0, accepted_not_last = 0, budget_refused = 0;
   for (RobotModel robot : {RobotModel::kOneSided, RobotModel::kMultiSided, RobotModel::kTopFront}) {
-    const auto filter = RobotPackableFilter(robot);
+    const auto filter = RobotPackableFilter(robot, {.max_exact_boxes = -1});  // exact
+    const auto budgeted = RobotPackableFilter(robot, {.max_exact_boxes = 3});
     for (int trial = 0; trial < 60; ++trial) {
       std::vector<Box> placed;
       for (int step = 0; step < 40; ++step) {
@@ -571,6 +572,12 @@ TEST(SequenceFilter, AgreesWithSequenceOnEveryDrop) {
         with.push_back(c);
         const bool expected = std::holds_alternative<LoadingSequence>(Sequence(with, robot));
         ASSERT_EQ(filter(placed, c), expected) << RobotModelName(robot) << " trial " << trial;
+        // Over its budget the filter refuses, but never accepts a wrong drop.
+        if (budgeted(placed, c)) {
+          EXPECT_TRUE(expected);
+        } else {
+          ++budget_refused;
+        }
         if (!expected) {
           ++rejected;
           continue;
@@ -584,6 +591,7 @@ TEST(SequenceFilter, AgreesWithSequenceOnEveryDrop) {
   }
   EXPECT_GT(rejected, 10);
   EXPECT_GT(accepted_not_last, 5);  // the exact path (not only the fast one) is exercised
+  EXPECT_GT(budget_refused, rejected);  // the budget bites in this test
 }
 
 Plan PlanOf(const std::vector<Box>& boxes, const std::vector<int>& seq) {
@@ -639,6 +647,7 @@ TEST(SequenceParse, RobotModelNames) {
   EXPECT_EQ(*ParseRobotModel("ONE_SIDED"), RobotModel::kOneSided);
   EXPECT_EQ(*ParseRobotModel("multi-sided"), RobotModel::kMultiSided);
   EXPECT_EQ(*ParseRobotModel("top_front"), RobotModel::kTopFront);
+  EXPECT_EQ(*ParseRobotModel("ROBOT_MULTI_SIDED"), RobotModel::kMultiSided);
   EXPECT_EQ(ParseRobotModel("sideways").status().code(), absl::StatusCode::kInvalidArgument);
   for (RobotModel m : {RobotModel::kOneSided, RobotModel::kMultiSided, RobotModel::kTopFront})
     EXPECT_EQ(*ParseRobotModel(RobotModelName(m)), m);
