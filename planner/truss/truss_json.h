@@ -1,0 +1,34 @@
+// Truss job and plan files in the JSON shapes of FORMATS.md (the same keys as
+// the canonical protobuf JSON of proto/palletplan/v1/truss.proto), without
+// protobuf: for palletbench, the tests and anything in-process.
+//
+// Thread safety: all functions are reentrant.
+#pragma once
+
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "planner/truss/truss_placer.h"
+
+namespace palletplan::truss {
+
+// Parses a truss job. `source` names the input in errors. Malformed JSON or a
+// key of the wrong type is INVALID_ARGUMENT naming the key; an unknown side or
+// role becomes std::nullopt so that BuildTrussJob names the part. Unknown keys
+// are ignored (a plan file's options may sit beside them).
+absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text,
+                                              const std::string& source = "job");
+// Reads and parses a file; NOT_FOUND when it cannot be opened.
+absl::StatusOr<RawTrussJob> ReadTrussJobFile(const std::string& path);
+
+// True when `text` is a JSON object with the truss job keys `parts` and `bins`
+// (how palletbench tells a truss job from a pallet order).
+bool LooksLikeTrussJob(const std::string& text);
+
+// The plan in the FORMATS.md truss plan shape: job_id, bin size, parts[] (one
+// per job part: part_id, truss_id, status, bin, seq, box, layer, stability,
+// reason), bins[] (slot, truss, complete, left / right metrics, verification),
+// buffer_events[], runtime_s.
+std::string TrussPlanToJson(const TrussJob& job, const TrussPlan& plan, bool pretty = true);
+
+}  // namespace palletplan::truss
