@@ -8,6 +8,7 @@ find_package(gRPC CONFIG REQUIRED)
 set(PALLETPLAN_PROTOS
   palletplan/v1/pallet.proto
   palletplan/v1/jobs.proto
+  palletplan/v1/sequence.proto
 )
 
 list(TRANSFORM PALLETPLAN_PROTOS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
