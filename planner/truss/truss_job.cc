@@ -165,6 +165,9 @@ absl::StatusOr<TrussJob> BuildTrussJob(const RawTrussJob& raw, const TrussParams
 
   // Rules: the job's values over the defaults, then one validation with the
   // job's field names.
+  if (auto s = ValidateParams(defaults); !s.ok()) {
+    return absl::InvalidArgumentError("params." + std::string(s.message()));
+  }
   TrussParams p = defaults;
   if (b.max_layers) {
     const double v = *b.max_layers;

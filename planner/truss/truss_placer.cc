@@ -73,7 +73,7 @@ namespace {
 // Why candidate spots were refused, for the buffer / not-placed reasons.
 struct Refusals {
   int tried = 0, half = 0, inside = 0, collision = 0, floating = 0, mixing = 0, layers = 0,
-      stability = 0, lane = 0;
+      stability = 0, lane = 0, under = 0;
   std::string Describe(const TrussParams& p) const {
     std::string s = std::to_string(tried) + " candidate spots refused:";
     auto add = [&](int n, const std::string& what) {
@@ -84,6 +84,7 @@ struct Refusals {
     add(inside, "less than " + Pct(p.min_inside_fraction) + " inside");
     add(half, "outside the side's half");
     add(lane, "in the chord lane");
+    add(under, "under a placed part");
     add(floating, "unsupported");
     add(mixing, "chord/web on the other kind");
     add(layers, "over " + std::to_string(p.max_layers) + " layers");
@@ -213,6 +214,10 @@ std::optional<Placer::Spot> Placer::Check(const BinState& bin, const TrussPart& 
       }
       continue;
     }
+    if (o.z >= b.max_z() && FootprintOverlap(b, o) > 0) {
+      // The robot lowers each part from above: nothing may hang over it.
+      return ++why->under, std::nullopt;
+    }
     if (o.max_z() == b.z && FootprintOverlap(b, o) > 0) {
       if (!p_.mix_chords_and_webs && q.chord != chord) return ++why->mixing, std::nullopt;
       contacts.push_back({std::max(b.x, o.x), std::min(b.max_x(), o.max_x()),
@@ -286,11 +291,23 @@ std::optional<Placer::Spot> Placer::FindSpot(const BinState& bin, const TrussPar
     std::tuple<int, int64_t, int64_t, int64_t, int64_t> key;
     Box box;
   };
+  // Drop coordinates that break the half or the inside rule on their own.
+  std::vector<int64_t> xv, yv;
+  for (int64_t x : xs) {
+    if (InsideOk(Box{x, 0, 0, l, w, t})) xv.push_back(x);
+  }
+  for (int64_t y : ys) {
+    if (InHalf(Box{0, y, 0, l, w, t}, part.side)) yv.push_back(y);
+  }
+  why->half += static_cast<int>((ys.size() - yv.size()) * xs.size() * zs.size());
+  why->inside += static_cast<int>((xs.size() - xv.size()) * yv.size() * zs.size());
+  why->tried += static_cast<int>(xs.size() * ys.size() * zs.size() - xv.size() * yv.size() * zs.size());
   std::vector<Cand> cands;
+  cands.reserve(xv.size() * yv.size() * zs.size());
   for (int64_t z : zs) {
-    for (int64_t y : ys) {
+    for (int64_t y : yv) {
       const int64_t column = left ? W_ - (y + w) : y;
-      for (int64_t x : xs) {
+      for (int64_t x : xv) {
         Box b{x, y, z, l, w, t};
         int tier;
         if (chord) {
