@@ -7,11 +7,12 @@ find_package(Bullet REQUIRED)
 
 add_library(palletplan_physics
   replay.cc
+  truss_replay.cc
 )
 add_library(palletplan::physics ALIAS palletplan_physics)
 target_include_directories(palletplan_physics PUBLIC ${PROJECT_SOURCE_DIR})
 target_include_directories(palletplan_physics SYSTEM PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(palletplan_physics
-  PUBLIC palletplan::planner absl::status absl::statusor
+  PUBLIC palletplan::planner palletplan::truss absl::status absl::statusor
   PRIVATE absl::str_format absl::strings ${BULLET_LIBRARIES}
 )
