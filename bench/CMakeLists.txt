@@ -11,3 +11,11 @@ target_link_libraries(replay_bench PRIVATE palletplan::physics nlohmann_json::nl
 
 add_executable(sequence_bench sequence_bench.cc)
 target_link_libraries(sequence_bench PRIVATE palletplan::sequence)
+
+# Truss jobs: the placer + bin replay (also used by palletbench for truss files).
+add_library(palletplan_truss_run STATIC truss_run.cc)
+target_include_directories(palletplan_truss_run PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(palletplan_truss_run PUBLIC palletplan::truss palletplan::physics
+  PRIVATE absl::str_format)
+add_executable(truss_bench truss_bench.cc)
+target_link_libraries(truss_bench PRIVATE palletplan_truss_run CLI11::CLI11)
