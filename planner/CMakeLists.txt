@@ -17,3 +17,7 @@ foreach(dir truss sequence)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# The window maxima of the drop maps are the planner's hot loop: let the
+# compiler vectorise them whatever the build type.
+set_source_files_properties(feature_maps.cc PROPERTIES COMPILE_OPTIONS "-O3")

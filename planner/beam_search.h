@@ -101,8 +101,9 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
       next.push_back(scheme.Make(beam[e.parent], e.child));
     }
     beam = std::move(next);
+    if (beam.empty()) break;
     ++result.iterations;
-    if (!beam.empty()) on_iteration(result.iterations, beam);
+    on_iteration(result.iterations, beam);
   }
   return result;
 }

@@ -39,21 +39,23 @@ FeatureMaps FeatureMaps::Recompute(int64_t length_mm, int64_t width_mm, int reso
   return m;
 }
 
-void SlidingMax(const int32_t* in, int n, int stride, int w, int32_t* out, int out_stride,
-                std::vector<int32_t>& scratch) {
-  if (w > n || w <= 0) return;
-  scratch.resize(2 * static_cast<size_t>(n));
-  int32_t* g = scratch.data();      // max from block start to k
-  int32_t* h = scratch.data() + n;  // max from k to block end
-  for (int k = 0; k < n; ++k) {
-    const int32_t v = in[k * stride];
-    g[k] = (k % w == 0) ? v : std::max(g[k - 1], v);
+void WindowMax(const int32_t* in, int n, int shift, int w, int32_t* out,
+               std::vector<int32_t>& tmp) {
+  tmp.resize(2 * static_cast<size_t>(n));
+  int32_t* buf[2] = {tmp.data(), tmp.data() + n};
+  // cur[k] = max over the window of p (a power of two) starting at k.
+  const int32_t* cur = in;
+  int p = 1;
+  for (int step = 0; 2 * p <= w; ++step, p *= 2) {
+    int32_t* next = buf[step & 1];
+    const int m = n - p * shift;
+    for (int k = 0; k < m; ++k) next[k] = std::max(cur[k], cur[k + p * shift]);
+    cur = next;
   }
-  for (int k = n - 1; k >= 0; --k) {
-    const int32_t v = in[k * stride];
-    h[k] = (k == n - 1 || (k + 1) % w == 0) ? v : std::max(h[k + 1], v);
-  }
-  for (int k = 0; k + w <= n; ++k) out[k * out_stride] = std::max(h[k], g[k + w - 1]);
+  // Two overlapping windows of p cover the window of w.
+  const int m = n - (w - 1) * shift;
+  const int off = (w - p) * shift;
+  for (int k = 0; k < m; ++k) out[k] = std::max(cur[k], cur[k + off]);
 }
 
 }  // namespace palletplan

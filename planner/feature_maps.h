@@ -75,9 +75,11 @@ class FeatureMaps {
   std::vector<int32_t> height_, drop_index_;
 };
 
-// Sliding-window maximum (van Herk / Gil-Werman): out[k] = max(in[k*stride ..
-// (k+w-1)*stride]) for k in [0, n-w], over a strided 1-D view. O(n).
-void SlidingMax(const int32_t* in, int n, int stride, int w, int32_t* out, int out_stride,
-                std::vector<int32_t>& scratch);
+// Window maximum over a flat array: out[k] = max(in[k + t*shift]) for t in
+// [0, w), for every k with k + (w-1)*shift < n (other entries of `out` are
+// left unspecified). With the x-major grid, shift 1 slides along y and shift
+// ny along x. By doubling: O(n log w) elementwise maxima that the compiler
+// vectorises. `tmp` is scratch; `out` may not alias `in`.
+void WindowMax(const int32_t* in, int n, int shift, int w, int32_t* out, std::vector<int32_t>& tmp);
 
 }  // namespace palletplan

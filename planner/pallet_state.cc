@@ -112,6 +112,19 @@ bool PalletState::LoadFits(int64_t weight_g, const std::vector<Support>& support
   });
 }
 
+bool PalletState::OnSeveralBoxes(int i, int j, int fx, int fy, int32_t z) const {
+  // The topmost boxes under the footprint's four corner cells, where their
+  // top is the drop height.
+  int32_t first = FeatureMaps::kDeck;
+  for (auto [ci, cj] : {std::pair{i, j}, {i + fx - 1, j}, {i, j + fy - 1}, {i + fx - 1, j + fy - 1}}) {
+    if (maps_.height(ci, cj) != z) continue;
+    const int32_t d = maps_.drop_index(ci, cj);
+    if (first == FeatureMaps::kDeck) first = d;
+    else if (d != first) return true;
+  }
+  return false;
+}
+
 void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
                                   Scratch& s) const {
   const Pallet& pal = problem.order->pallet;
@@ -121,18 +134,21 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
   const int fx = static_cast<int>((o.sx + r - 1) / r), fy = static_cast<int>((o.sy + r - 1) / r);
   const int ni = static_cast<int>((pal.length_mm - o.sx) / r) + 1;
   const int nj = static_cast<int>((pal.width_mm - o.sy) / r) + 1;
-  const int vrows = ny - fy + 1, zcols = nx - fx + 1;
-  const int32_t* h = maps_.heights().data();
+    const int32_t* h = maps_.heights().data();
+  s.candidates.clear();
+  if (pal.max_load_weight_g > 0 && total_weight_g_ + ct.weight_g > pal.max_load_weight_g) return;
 
   // Separable sliding maxima of the height map: v = max over fy cells along
   // y, z = max over the footprint (the drop height), r = max over fx cells
   // along x. v and r beside the footprint tell whether a side touches.
-  s.v.resize(static_cast<size_t>(nx) * vrows);
-  s.z.resize(static_cast<size_t>(zcols) * vrows);
-  s.r.resize(static_cast<size_t>(zcols) * ny);
-  for (int i = 0; i < nx; ++i) SlidingMax(h + i * ny, ny, 1, fy, &s.v[i * vrows], 1, s.slide);
-  for (int j = 0; j < vrows; ++j) SlidingMax(&s.v[j], nx, vrows, fx, &s.z[j], vrows, s.slide);
-  for (int j = 0; j < ny; ++j) SlidingMax(h + j, nx, ny, fx, &s.r[j], ny, s.slide);
+  // All three share the grid's x-major layout (index i * ny + j).
+  const int n = nx * ny;
+  s.v.resize(n);
+  s.z.resize(n);
+  s.r.resize(n);
+  WindowMax(h, n, 1, fy, s.v.data(), s.slide);
+  WindowMax(s.v.data(), n, ny, fx, s.z.data(), s.slide);
+  WindowMax(h, n, ny, fx, s.r.data(), s.slide);
 
   double largest_volume = 0;
   for (const Orientation& e : problem.orientations)
@@ -157,22 +173,24 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
     return a;
   };
 
-  s.candidates.clear();
   for (int i = 0; i < ni; ++i) {
     for (int j = 0; j < nj; ++j) {
-      const int32_t z = s.z[i * vrows + j];
+      const int32_t z = s.z[i * ny + j];
       if (z + o.sz > pal.max_load_height_mm) continue;
       // Pruning: the drop must touch something (a box above its base or the
-      // pallet bounds) on an x side and on a y side. A drop touching nothing
-      // along an axis scores lower on both side criteria than the drop slid
-      // along that axis until it touches.
+      // pallet bounds) on an x side and on a y side, or on one side when it
+      // bridges several boxes. A drop touching nothing along an axis scores
+      // lower on both side criteria than the drop slid along that axis until
+      // it touches, unless the slide costs it base supports (interlock).
       const bool at_left = i == 0, at_right = i + fx >= nx;
       const bool at_front = j == 0, at_back = j + fy >= ny;
-      const bool left = at_left || s.v[(i - 1) * vrows + j] > z;
-      const bool right = at_right || s.v[(i + fx) * vrows + j] > z;
+      const bool left = at_left || s.v[(i - 1) * ny + j] > z;
+      const bool right = at_right || s.v[(i + fx) * ny + j] > z;
       const bool front = at_front || s.r[i * ny + j - 1] > z;
       const bool back = at_back || s.r[i * ny + j + fy] > z;
-      if (!(left || right) || !(front || back)) continue;
+      const bool x_touch = left || right, y_touch = front || back;
+      if (!(x_touch && y_touch) && !((x_touch || y_touch) && OnSeveralBoxes(i, j, fx, fy, z)))
+        continue;
 
       const int64_t x = static_cast<int64_t>(i) * r, y = static_cast<int64_t>(j) * r;
       const Box fp{x, y, z, o.sx, o.sy, o.sz};
@@ -244,8 +262,6 @@ void PalletState::FindDrops(const Problem& problem, int orientation, int k_local
   const Orientation& o = problem.orientations[orientation];
   if (remaining_[o.type] == 0) return;
   const CaseType& ct = problem.order->case_types[o.type];
-  const Pallet& pal = problem.order->pallet;
-  if (pal.max_load_weight_g > 0 && total_weight_g_ + ct.weight_g > pal.max_load_weight_g) return;
   EvaluateDropMap(problem, o, s);
   std::sort(s.candidates.begin(), s.candidates.end(), [](const Candidate& a, const Candidate& b) {
     if (a.score != b.score) return a.score > b.score;
@@ -279,6 +295,28 @@ void PalletState::FindDrops(const Problem& problem, int orientation, int k_local
     chosen.emplace_back(c.i, c.j);
     out.push_back(std::move(d));
   }
+}
+
+std::optional<Drop> PalletState::DropAt(const Problem& problem, int orientation, int64_t x,
+                                        int64_t y, Scratch& s) const {
+  const Orientation& o = problem.orientations[orientation];
+  const CaseType& ct = problem.order->case_types[o.type];
+  const int r = maps_.resolution();
+  if (remaining_[o.type] == 0 || x % r != 0 || y % r != 0) return std::nullopt;
+  EvaluateDropMap(problem, o, s);
+  for (const Candidate& c : s.candidates) {
+    if (c.i != x / r || c.j != y / r) continue;
+    Drop d;
+    d.orientation = orientation;
+    d.type = o.type;
+    d.box = Box{x, y, c.z, o.sx, o.sy, o.sz};
+    FindSupports(d.box, d.supports);
+    if (!LoadFits(ct.weight_g, d.supports)) return std::nullopt;
+    d.criteria = c.criteria;
+    d.local_score = c.score;
+    return d;
+  }
+  return std::nullopt;
 }
 
 double PalletState::GlobalScore(const Problem& problem) const {

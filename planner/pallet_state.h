@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "planner/feature_maps.h"
@@ -92,6 +93,12 @@ class PalletState {
   void FindDrops(const Problem& problem, int orientation, int k_local, Scratch& scratch,
                  std::vector<Drop>& out) const;
 
+  // The drop at grid position (x, y) (multiples of the resolution) if it is
+  // a valid drop of the map, with its criteria; nullopt otherwise. For tests
+  // and diagnostics: FindDrops is the search's path.
+  std::optional<Drop> DropAt(const Problem& problem, int orientation, int64_t x, int64_t y,
+                             Scratch& scratch) const;
+
   // GlobalScore (eq. 1) and dedupe key of this state with `drop` added,
   // without building that state.
   double GlobalScoreWith(const Problem& problem, const Drop& drop) const;
@@ -120,6 +127,9 @@ class PalletState {
   // the hard constraints checked locally (all but the load carried through
   // boxes further down, which LoadFits checks for the chosen ones).
   void EvaluateDropMap(const Problem& problem, const Orientation& o, Scratch& scratch) const;
+  // True when the corners of the footprint at cells [i, i+fx) x [j, j+fy)
+  // rest on at least two different boxes at height z (a cheap bridge test).
+  bool OnSeveralBoxes(int i, int j, int fx, int fy, int32_t z) const;
   // The boxes under `footprint` whose top is at footprint.z, with contact
   // areas (or the deck at z = 0).
   void FindSupports(const Box& footprint, std::vector<Support>& out) const;

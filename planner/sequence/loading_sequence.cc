@@ -114,6 +114,8 @@ struct PeelResult {
   std::vector<int> removal;             // vertices in the order numbered N, N-1, ...
   std::vector<ApproachSide> approach;   // per vertex
   std::vector<int> stuck;               // when !complete, ascending
+  // Per vertex: bit g set = it was a sink of graph g when it was numbered.
+  std::vector<uint8_t> sink_mask;
 };
 
 // Algorithm 1 on `boxes` with the graphs of `specs`, never storing a graph:
@@ -126,6 +128,7 @@ PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& spe
   const Coords c(boxes);
   PeelResult res;
   res.approach.assign(n, ApproachSide::kUnknown);
+  res.sink_mask.assign(n, 0);
   // outdeg[v * ng + g]: arcs leaving v in graph g among the vertices left.
   std::vector<int> outdeg(static_cast<size_t>(ng) * n, 0);
   for (int i = 0; i < n; ++i) {
@@ -170,6 +173,8 @@ PeelResult Peel(const std::vector<Box>& boxes, const std::vector<GraphSpec>& spe
     const int v = vertex(ready.top());
     ready.pop();
     res.approach[v] = specs[sink_graph(v)].approach;
+    for (int g = 0; g < ng; ++g)
+      if (outdeg[static_cast<size_t>(v) * ng + g] == 0) res.sink_mask[v] |= static_cast<uint8_t>(1u << g);
     res.removal.push_back(v);
     // Swap-remove v from the alive list.
     const int p = pos[v];
@@ -369,10 +374,35 @@ bool IsAccessible(const std::vector<Box>& placed, const Box& candidate, Approach
 
 // ---- Integration ----
 
+namespace {
+
+// Algorithm 1 run on the placed boxes of the state being expanded, kept per
+// thread: the beam search asks about many candidates on one state in a row.
+struct PeelCache {
+  bool valid = false;
+  RobotModel robot = RobotModel::kOneSided;
+  std::vector<Box> placed;
+  PeelResult peel;
+};
+
+const PeelResult& PeelOfPlaced(RobotModel robot, const std::vector<GraphSpec>& specs,
+                               const std::vector<Box>& placed) {
+  thread_local PeelCache cache;
+  if (!cache.valid || cache.robot != robot || cache.placed != placed) {
+    cache.valid = true;
+    cache.robot = robot;
+    cache.placed = placed;
+    cache.peel = Peel(placed, specs, TieBreak::kKeepInputOrder);
+  }
+  return cache.peel;
+}
+
+}  // namespace
+
 std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(
     RobotModel robot, const FilterOptions& options) {
   const std::vector<GraphSpec> specs = Specs(robot);
-  return [specs, table = ArcTable(specs), limit = options.max_exact_boxes](
+  return [robot, specs, table = ArcTable(specs), limit = options.max_exact_boxes](
              const std::vector<Box>& placed, const Box& candidate) {
     const int ng = static_cast<int>(specs.size());
     const int n = static_cast<int>(placed.size());
@@ -383,26 +413,39 @@ std::function<bool(const std::vector<Box>&, const Box&)> RobotPackableFilter(
     };
     // Fast path: the candidate as the last box put down is free from some
     // approach, so "placed in its order, then the candidate" is an order.
-    {
-      unsigned blocked = 0;
-      for (int p = 0; p < n && blocked != all; ++p) blocked |= table.forward[code(candidate, placed[p])];
-      if (blocked != all) return true;
-    }
-    // Exact answer: only the boxes reachable from the candidate along arcs of
-    // any graph (those that, transitively, must come after it) can keep it
-    // from being numbered; every other placed box can be loaded before them,
-    // since `placed` is packable. Run Algorithm 1 on that set.
-    std::vector<Box> local{candidate};
-    std::vector<char> in(n, 0);
-    for (size_t head = 0; head < local.size(); ++head) {
-      const Box u = local[head];
-      for (int p = 0; p < n; ++p) {
-        if (in[p] || table.forward[code(u, placed[p])] == 0) continue;
-        in[p] = 1;
-        local.push_back(placed[p]);
-        if (limit >= 0 && static_cast<int>(local.size()) > limit + 1) return false;  // over budget
+    std::vector<uint8_t> blocks(n);  // bit g: arc candidate -> placed[p] in graph g
+    unsigned blocked = 0;
+    for (int p = 0; p < n; ++p) blocked |= blocks[p] = table.forward[code(candidate, placed[p])];
+    if (blocked != all) return true;
+
+    // Exact answer. Removing a vertex that is a sink keeps a set's
+    // packability, so: replay the numbering of `placed` (Algorithm 1, cached
+    // per state), removing each box when it is still a sink of one of the
+    // graphs it was a sink of, with the candidate and the boxes put aside
+    // so far (D) now present; otherwise put it aside. The candidate is
+    // removed as soon as it is a sink; then the rest is a subset of a
+    // packable set. If it never is, decide D + candidate with Algorithm 1.
+    const PeelResult& peel = PeelOfPlaced(robot, specs, placed);
+    if (!peel.complete) return false;  // REQUIRES violated: placed not packable
+    std::vector<int> left(ng, 0);  // candidate's arcs to boxes not yet removed, per graph
+    for (int p = 0; p < n; ++p)
+      for (int g = 0; g < ng; ++g) left[g] += (blocks[p] >> g) & 1;
+    std::vector<int> aside;
+    for (int w : peel.removal) {
+      unsigned free = peel.sink_mask[w] & ~static_cast<unsigned>(table.backward[code(candidate, placed[w])]);
+      for (size_t k = 0; k < aside.size() && free; ++k)
+        free &= ~static_cast<unsigned>(table.forward[code(placed[w], placed[aside[k]])]);
+      if (!free) {
+        aside.push_back(w);
+        continue;
+      }
+      for (int g = 0; g < ng; ++g) {
+        if (((blocks[w] >> g) & 1) && --left[g] == 0) return true;  // candidate now a sink
       }
     }
+    if (limit >= 0 && static_cast<int>(aside.size()) > limit) return false;  // over budget
+    std::vector<Box> local{candidate};
+    for (int w : aside) local.push_back(placed[w]);
     return Peel(local, specs, TieBreak::kKeepInputOrder).complete;
   };
 }

@@ -158,22 +158,27 @@ bool IsAccessible(const std::vector<Box>& placed, const Box& candidate, Approach
 // ---- Integration with the pallet planner ----
 
 struct FilterOptions {
-  // Largest set R (below) the filter decides exactly; a candidate with a
-  // larger R is rejected without deciding (so a drop may be refused that
-  // some order could still build, never the reverse). < 0 = no limit.
-  int max_exact_boxes = 64;
+  // Largest set D (below) the filter decides with a full Algorithm 1; a
+  // candidate with a larger D is refused without deciding (a drop may then be
+  // refused that some order could still build, never the reverse). < 0 = no
+  // limit.
+  int max_exact_boxes = 256;
 };
 
-// A drop filter for BeamSearchParams::drop_filter: true only if `placed`
-// plus `candidate` is still robot-packable for `robot` (in some order, not
+// A drop filter for BeamSearchParams::drop_filter: true iff `placed` plus
+// `candidate` is still robot-packable for `robot` (in some order, not
 // necessarily the placement order), so a plan built through it always has a
 // loading sequence.
 // Decision: true at once when the candidate, put down last, is free from
-// some approach (O(N), the common case); otherwise Algorithm 1 on the set R
-// of placed boxes that transitively block the candidate (the exact answer
-// depends only on R): O(N·|R| + |R|²), false when |R| is over the budget.
+// some approach (O(N), the common case). Otherwise the numbering of `placed`
+// by Algorithm 1 (computed once per placed set and cached per thread, O(N²))
+// is replayed with the candidate present: each box that is still free is
+// removed, the others are put aside (set D); true as soon as the candidate is
+// free, else Algorithm 1 on D + candidate decides: O(N·|D| + |D|²); false
+// when |D| is over the budget.
 // REQUIRES: `placed` is robot-packable for `robot` (true when every drop went
-// through this filter). Stateless; safe to call from several threads.
+// through this filter); if it is not, the answer is false.
+// Thread safety: safe to call from several threads (the cache is per thread).
 std::function<bool(const std::vector<Box>& placed, const Box& candidate)> RobotPackableFilter(
     RobotModel robot, const FilterOptions& options = {});
 

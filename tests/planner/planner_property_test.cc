@@ -1,0 +1,108 @@
+// PlanPallet on random orders (fixed seeds): every plan passes the
+// independent checker; results repeat whatever the thread count; a stop
+// request is honoured quickly with the best plan so far.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "planner/metrics.h"
+#include "planner/pallet_planner.h"
+#include "planner/plan_checker.h"
+#include "tests/planner/test_orders.h"
+
+namespace palletplan {
+namespace {
+
+BeamSearchParams Small() {
+  BeamSearchParams p;
+  p.k_max = 5;
+  return p;
+}
+
+class RandomOrders : public ::testing::TestWithParam<uint64_t> {};
+
+TEST_P(RandomOrders, PlanPassesTheIndependentChecker) {
+  const Order order = testing::RandomOrder(GetParam());
+  const Plan plan = PlanPallet(order, Small());
+  EXPECT_EQ(plan.stopped, StopReason::kNone);
+  EXPECT_GT(plan.metrics.boxes_stacked, 0);
+  CheckOptions strict;
+  strict.com_margin_fraction = 0.0;
+  for (const std::string& e : CheckPlan(order, plan, strict)) ADD_FAILURE() << e;
+  // The metrics in the plan are those recomputed from its boxes.
+  std::vector<Box> boxes;
+  for (const Placement& p : plan.placements) boxes.push_back(p.box);
+  const PlanMetrics m = ComputeMetrics(boxes, order.total_boxes());
+  EXPECT_EQ(m.boxes_stacked, plan.metrics.boxes_stacked);
+  EXPECT_DOUBLE_EQ(m.stack_density, plan.metrics.stack_density);
+  EXPECT_DOUBLE_EQ(m.avg_box_support, plan.metrics.avg_box_support);
+  for (const Unplaced& u : plan.unplaced) EXPECT_FALSE(u.reason.empty());
+}
+
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomOrders, ::testing::Range<uint64_t>(1, 13));
+
+TEST(PlanPallet, SameResultWhateverTheThreadCount) {
+  const Order order = testing::RandomOrder(42);
+  BeamSearchParams one = Small(), two = Small();
+  one.threads = 1;
+  two.threads = 2;
+  const Plan a = PlanPallet(order, one), b = PlanPallet(order, two);
+  ASSERT_EQ(a.placements.size(), b.placements.size());
+  for (size_t i = 0; i < a.placements.size(); ++i) {
+    EXPECT_EQ(a.placements[i].box, b.placements[i].box);
+    EXPECT_EQ(a.placements[i].sku, b.placements[i].sku);
+  }
+  EXPECT_EQ(a.best_k, b.best_k);
+}
+
+TEST(PlanPallet, EverythingFitsOnAnEasyOrder) {
+  // Four 600 x 400 x 300 cases on a Euro pallet. (Eight, for two layers,
+  // come out as six: GlobalScore's density against the stack's bounding box
+  // prefers a turned third box that blocks the layer; see docs/PLANNER.md.)
+  testing::OrderMaker m(1200, 800, 1500);
+  m.Add("A", 600, 400, 300, 4, 10);
+  const Order order = m.Build();
+  const Plan plan = PlanPallet(order, Small());
+  EXPECT_EQ(plan.metrics.boxes_stacked, 4);
+  EXPECT_TRUE(plan.unplaced.empty());
+  EXPECT_TRUE(CheckPlan(order, plan).empty());
+}
+
+TEST(PlanPallet, UnplacedBoxesHaveAReason) {
+  testing::OrderMaker m(1200, 800, 500, 30);
+  m.Add("A", 600, 400, 300, 8, 10);  // 80 kg ordered, 30 kg allowed
+  const Order order = m.Build();
+  const Plan plan = PlanPallet(order, Small());
+  EXPECT_EQ(plan.metrics.boxes_stacked, 3);
+  ASSERT_EQ(plan.unplaced.size(), 1u);
+  EXPECT_EQ(plan.unplaced[0].quantity, 5);
+  EXPECT_NE(plan.unplaced[0].reason.find("max_load_weight_kg"), std::string::npos);
+  EXPECT_TRUE(CheckPlan(order, plan).empty());
+}
+
+TEST(PlanPallet, StopsWithin100msWithTheBestSoFar) {
+  // A large order: the full sweep takes far longer than the deadline.
+  testing::OrderMaker m(1200, 800, 1500);
+  for (int t = 0; t < 8; ++t) m.Add(std::string(1, 'A' + t), 110 + 30 * t, 90 + 20 * t, 100 + 10 * t, 60);
+  const Order order = m.Build();
+  BeamSearchParams p;
+  p.k_max = 25;
+  StopSource source;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    source.RequestStop();
+  });
+  const auto t0 = std::chrono::steady_clock::now();
+  const Plan plan = PlanPallet(order, p, source.token());
+  const double ms =
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+  stopper.join();
+  EXPECT_EQ(plan.stopped, StopReason::kCancelled);
+  EXPECT_LT(ms, 300 + 100);
+  EXPECT_GT(plan.metrics.boxes_stacked, 0);
+  EXPECT_TRUE(CheckPlan(order, plan).empty());
+}
+
+}  // namespace
+}  // namespace palletplan
