@@ -255,11 +255,10 @@ absl::StatusOr<RequestOptions> FromProto(const v1::PlanOptions& o, const Pipelin
         std::max<int64_t>(1, static_cast<int64_t>(std::llround(time_limit_s * 1000))));
   }
   if (o.has_verify()) out.pipeline.verify = o.verify();
-  // robot_model: PipelineOptions has no loading-sequence field yet (issue 6);
-  // the value is validated already and mapped once the field exists.
-  if (!RobotModelFromProto(o.robot_model())) {
-    return Invalid("", "options.robot_model", "unknown robot model", o.robot_model());
-  }
+  const std::optional<RobotModel> robot = RobotModelFromProto(o.robot_model());
+  if (!robot) return Invalid("", "options.robot_model", "unknown robot model", o.robot_model());
+  out.pipeline.robot = *robot;
+  out.pipeline.robot_constraint = o.robot_constraint();
   if (o.has_replay()) {
     ASSIGN_OR_RETURN(out.pipeline.replay, FromProto(o.replay(), out.pipeline.replay));
   }
@@ -301,8 +300,12 @@ v1::Verification ToProto(const physics::StabilityReport& r) {
     v1::TransportResult* out = v.add_transport();
     out->set_direction(t.direction);
     out->set_held_g(t.held_g);
+    out->set_reason(t.reason);
   }
   v.set_stopped(ToProto(r.stopped));
+  v.set_steps(r.steps);
+  v.set_time_step_s(r.time_step_s);
+  v.set_transport_simulated_s(r.transport_simulated_s);
   return v;
 }
 
@@ -342,6 +345,8 @@ v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report) {
   m->set_stopped(ToProto(plan.stopped));
   *p.mutable_verification() = ToProto(report);
   p.set_robot_model(ToProto(plan.robot));
+  p.set_robot_packable(plan.robot_packable);
+  p.set_sequence_note(plan.sequence_note);
   return p;
 }
 
@@ -367,9 +372,12 @@ physics::StabilityReport FromProto(const v1::Verification& v) {
     m.fell = b.fell();
   }
   for (const v1::TransportResult& t : v.transport()) {
-    r.transport.push_back({t.direction(), t.held_g()});
+    r.transport.push_back({t.direction(), t.held_g(), t.reason()});
   }
   r.stopped = StopReasonFromProto(v.stopped());
+  r.steps = v.steps();
+  r.time_step_s = v.time_step_s();
+  r.transport_simulated_s = v.transport_simulated_s();
   return r;
 }
 
@@ -493,6 +501,8 @@ absl::StatusOr<Plan> FromProto(const v1::Plan& in, const Order& order, absl::str
     plan.unplaced.push_back({u.sku(), u.quantity(), u.reason()});
   }
   plan.robot = RobotModelFromProto(in.robot_model()).value_or(RobotModel::kOneSided);
+  plan.robot_packable = in.robot_packable();
+  plan.sequence_note = in.sequence_note();
   plan.metrics.boxes_ordered = order.total_boxes();
   plan.metrics.boxes_stacked = n;
   if (in.has_metrics()) {

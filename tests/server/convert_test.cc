@@ -107,6 +107,8 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   p.set_time_limit_s(1.5);
   p.mutable_replay()->set_max_displacement_mm(5);
   p.mutable_replay()->set_transport_test(false);
+  p.set_robot_model(v1::ROBOT_MULTI_SIDED);
+  p.set_robot_constraint(true);
   absl::StatusOr<RequestOptions> o = FromProto(p);
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_EQ(o->pipeline.beam.k_max, 200);
@@ -119,6 +121,8 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   EXPECT_EQ(o->time_limit->count(), 1500);
   EXPECT_EQ(o->pipeline.replay.max_displacement_mm, 5.0);
   EXPECT_FALSE(o->pipeline.replay.transport_test);
+  EXPECT_EQ(o->pipeline.robot, RobotModel::kMultiSided);
+  EXPECT_TRUE(o->pipeline.robot_constraint);
 }
 
 TEST(ConvertOptions, BaseValuesAreKeptWhenAbsent) {
@@ -190,7 +194,7 @@ TEST(ConvertPlan, ToProtoCarriesEveryFieldInFormatsUnits) {
   report.verdict = physics::Verdict::kStable;
   report.max_displacement_mm = 10;
   report.boxes.push_back({1, "A", 0.5, 0.1, false, false});
-  report.transport.push_back({"+x", 0.35});
+  report.transport.push_back({"+x", 0.35, "held"});
   const v1::Plan p = ToProto(TwoBoxPlan(), report);
   EXPECT_EQ(p.order_id(), "o1");
   EXPECT_EQ(p.pallet().length_mm(), 1200);

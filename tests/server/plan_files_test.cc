@@ -109,7 +109,7 @@ TEST(PlanFiles, WrittenPlanHasTheFormatsShapeAndReadsBackIdentically) {
   ASSERT_TRUE(plan.ok());
   physics::StabilityReport report;
   report.verdict = physics::Verdict::kStable;
-  report.transport.push_back({"+x", 0.4});
+  report.transport.push_back({"+x", 0.4, "held"});
   const std::string out = TempPath("plan.json");
   ASSERT_TRUE(WritePlanFile(out, *plan, report).ok());
 
