@@ -5,7 +5,8 @@
 #   scripts/install-deps.sh --runtime  only the shared libraries palletd and
 #                                      palletctl need at run time (Docker's
 #                                      runtime stage uses this)
-#   scripts/install-deps.sh --print    print the package list and exit
+#   scripts/install-deps.sh --print    print the build package list and exit
+#   scripts/install-deps.sh --print-runtime   the runtime list likewise
 #
 # Runs as root or through sudo. Does nothing (and needs no root) when every
 # package is already installed, so reruns are fast. Nothing is downloaded
@@ -38,16 +39,17 @@ case "${1:-}" in
   "" | --build) mode=build ;;
   --runtime) mode=runtime ;;
   --print) mode=print ;;
-  -h | --help) sed -n '2,16p' "$0"; exit 0 ;;
+  --print-runtime) mode=print-runtime ;;
+  -h | --help) sed -n '2,17p' "$0"; exit 0 ;;
   *) echo "install-deps.sh: unknown option '$1' (see --help)" >&2; exit 2 ;;
 esac
 
-if [[ $mode == runtime ]]; then
+if [[ $mode == runtime || $mode == print-runtime ]]; then
   packages=("${RUNTIME_PACKAGES[@]}")
 else
   packages=("${BUILD_PACKAGES[@]}")
 fi
-if [[ $mode == print ]]; then
+if [[ $mode == print || $mode == print-runtime ]]; then
   printf '%s\n' "${packages[@]}"
   exit 0
 fi
