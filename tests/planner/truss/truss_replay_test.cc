@@ -93,7 +93,11 @@ TEST_P(SawReplayTest, EveryBinStable) {
 
 INSTANTIATE_TEST_SUITE_P(Saw, SawReplayTest,
                          ::testing::Values("saw-01.json", "saw-02.json", "saw-03.json",
-                                           "saw-04.json", "saw-05.json", "saw-06.json"));
+                                           "saw-04.json", "saw-05.json", "saw-06.json"),
+                         [](const auto& info) {
+                           std::string n = info.param;
+                           return n.substr(0, n.find('.')).replace(3, 1, "_");
+                         });
 
 }  // namespace
 }  // namespace palletplan::truss
