@@ -1,0 +1,80 @@
+#include "server/worker_pool.h"
+
+#include <algorithm>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+
+namespace palletplan {
+
+WorkerPool::WorkerPool(int threads, int capacity) : capacity_(std::max(1, capacity)) {
+  threads = std::max(1, threads);
+  threads_.reserve(threads);
+  for (int i = 0; i < threads; ++i) threads_.emplace_back([this] { WorkerLoop(); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+    stopping_ = true;
+  }
+  work_.notify_all();
+  for (std::thread& t : threads_) t.join();
+}
+
+absl::StatusOr<std::future<void>> WorkerPool::Submit(std::function<void()> task,
+                                                     std::chrono::milliseconds wait) {
+  std::unique_lock<std::mutex> lock(mu_);
+  const bool room = room_.wait_for(lock, wait, [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    return closed_ || admitted_ < capacity_;
+  });
+  if (closed_) return absl::UnavailableError("server is shutting down");
+  if (!room) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("all ", capacity_, " plan slots busy for ", wait.count(), " ms"));
+  }
+  ++admitted_;
+  std::packaged_task<void()> packaged(std::move(task));
+  std::future<void> done = packaged.get_future();
+  queue_.push_back(std::move(packaged));
+  lock.unlock();
+  work_.notify_one();
+  return done;
+}
+
+void WorkerPool::Close() {
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+  }
+  room_.notify_all();
+}
+
+int WorkerPool::admitted() const {
+  std::lock_guard<std::mutex> lock(mu_);
+  return admitted_;
+}
+
+void WorkerPool::WorkerLoop() {
+  for (;;) {
+    std::packaged_task<void()> task;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      work_.wait(lock, [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+        return stopping_ || !queue_.empty();
+      });
+      if (queue_.empty()) return;  // stopping, nothing left
+      task = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    task();  // exceptions are stored in the future
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      --admitted_;
+    }
+    room_.notify_one();
+  }
+}
+
+}  // namespace palletplan
