@@ -12,6 +12,19 @@ target_link_libraries(replay_bench PRIVATE palletplan::physics nlohmann_json::nl
 add_executable(sequence_bench sequence_bench.cc)
 target_link_libraries(sequence_bench PRIVATE palletplan::sequence)
 
+add_executable(sequence_packability sequence_packability.cc)
+target_link_libraries(sequence_packability PRIVATE palletplan::sequence nlohmann_json::nlohmann_json)
+
+# Service load: concurrent PlanPallet clients against a palletd it starts.
+if(TARGET palletd)
+  find_package(gRPC CONFIG REQUIRED)
+  add_executable(load_bench load_bench.cc)
+  target_link_libraries(load_bench PRIVATE palletplan::convert palletplan::proto gRPC::grpc++
+    CLI11::CLI11)
+  target_compile_definitions(load_bench PRIVATE PALLETD_PATH="$<TARGET_FILE:palletd>")
+  add_dependencies(load_bench palletd)
+endif()
+
 # Truss jobs: the placer + bin replay (also used by palletbench for truss files).
 add_library(palletplan_truss_run STATIC truss_run.cc)
 target_include_directories(palletplan_truss_run PUBLIC ${PROJECT_SOURCE_DIR})

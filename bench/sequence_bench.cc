@@ -154,25 +154,44 @@ int main(int argc, char** argv) {
                   RobotModelName(robot), ms[ms.size() / 2], ms.back(), outcome.c_str());
     }
   }
-  // The drop filter on the supported pallet: every box as the candidate on
-  // top of the boxes before it (what the beam search asks, per drop).
+  // The drop filter as the beam search calls it: for one state (the first
+  // m boxes of the supported pallet, in its gravity order), many candidate
+  // drops in a row: random boxes dropped onto that state's height field.
   const std::vector<Box>& boxes = instances[1].boxes;
-  for (int limit : {FilterOptions{}.max_exact_boxes, -1})
-  for (RobotModel robot : {RobotModel::kOneSided, RobotModel::kMultiSided}) {
-    if (limit < 0 && robot == RobotModel::kMultiSided && n > 600) continue;  // minutes
-    const auto filter = RobotPackableFilter(robot, {.max_exact_boxes = limit});
-    std::vector<Box> placed;
-    int accepted = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (const Box& b : boxes) {
-      accepted += filter(placed, b);
-      placed.push_back(b);
+  for (int limit : {FilterOptions{}.max_exact_boxes, -1}) {
+    for (RobotModel robot : {RobotModel::kOneSided, RobotModel::kMultiSided}) {
+      const auto filter = RobotPackableFilter(robot, {.max_exact_boxes = limit});
+      for (size_t m : {size_t{100}, boxes.size() / 2, boxes.size() - 1}) {
+        const std::vector<Box> placed(boxes.begin(), boxes.begin() + m);
+        std::mt19937 crng(7);
+        constexpr int kCandidates = 200;
+        int accepted = 0, fast = 0;
+        double total = 0;
+        for (int k = 0; k < kCandidates; ++k) {
+          Box c{0, 0, 0, std::uniform_int_distribution<int64_t>(100, 400)(crng),
+                std::uniform_int_distribution<int64_t>(100, 400)(crng), 200};
+          c.x = std::uniform_int_distribution<int64_t>(0, 1200 - c.size_x)(crng);
+          c.y = std::uniform_int_distribution<int64_t>(0, 800 - c.size_y)(crng);
+          for (const Box& o : placed)
+            if (FootprintOverlap(o, c) > 0) c.z = std::max(c.z, o.max_z());
+          bool last = false;
+          for (ApproachSide a : {ApproachSide::kFrontRight, ApproachSide::kBackRight,
+                                 ApproachSide::kFrontLeft, ApproachSide::kBackLeft}) {
+            last |= IsAccessible(placed, c, a);
+            if (robot == RobotModel::kOneSided) break;
+          }
+          fast += last;
+          const auto t0 = std::chrono::steady_clock::now();
+          accepted += filter(placed, c);
+          total += Ms(std::chrono::steady_clock::now() - t0);
+        }
+        std::printf("filter %-12s max_exact_boxes %4d, state of %4zu boxes: %d candidates, "
+                    "%.3f ms per call (first call includes the state's Algorithm 1), "
+                    "%d free as last box, %d accepted\n",
+                    RobotModelName(robot), limit, m, kCandidates, total / kCandidates, fast,
+                    accepted);
+      }
     }
-    const double total = Ms(std::chrono::steady_clock::now() - t0);
-    std::printf("filter %-12s max_exact_boxes %4d: %zu calls on the supported pallet (0..%zu "
-                "placed, random gravity order): %.1f ms total, %.3f ms per call, %d accepted\n",
-                RobotModelName(robot), limit, boxes.size(), boxes.size() - 1, total,
-                total / boxes.size(), accepted);
   }
   return 0;
 }
