@@ -29,7 +29,13 @@ namespace palletplan::palletctl {
 #define PALLETCTL_COMMANDS(X) \
   X(Plan)                     \
   X(Verify)                   \
-  X(Health)
+  X(Health)                   \
+  X(Submit)                   \
+  X(Status)                   \
+  X(Watch)                    \
+  X(Cancel)                   \
+  X(Result)                   \
+  X(List)
 // ===========================================================================
 
 #define PALLETCTL_DECLARE(Name) \

@@ -1,0 +1,451 @@
+// palletctl's job subcommands (palletplan.v1.JobService):
+//
+//   palletctl submit ORDER.json [--wait] [-o PLAN.json] [--key K] [planner flags]
+//       prints the job id alone on its first line; with --wait then follows
+//       the job (a progress bar on a terminal, plain lines otherwise) and, on
+//       success, writes the plan to -o. A truss job file (FORMATS.md: "bins"
+//       and "parts") is submitted as a truss job.
+//   palletctl status JOB_ID          prints the state name (QUEUED, RUNNING,
+//                                    SUCCEEDED, FAILED, CANCELLED)
+//   palletctl watch JOB_ID           follows the job until it ends
+//   palletctl cancel JOB_ID          prints the state after the request
+//   palletctl result JOB_ID [-o F]   the plan (JSON) to F or stdout
+//   palletctl list [--state S]... [--client C] [--limit N]
+//
+// Exit codes: 0 accepted / found / SUCCEEDED; 1 FAILED or CANCELLED (after
+// --wait / watch / result); 3 invalid input (file or INVALID_ARGUMENT);
+// 5 unreachable; 6 queue full; 1 other errors (NOT_FOUND, ALREADY_EXISTS).
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "clients/palletctl/common.h"
+#include "clients/palletctl/plan_flags.h"
+#include "palletplan/v1/jobs.grpc.pb.h"
+#include "server/plan_files.h"
+
+namespace palletplan::palletctl {
+namespace {
+
+namespace v1 = palletplan::v1;
+
+constexpr double kDefaultDeadlineS = 30;
+constexpr double kDefaultWatchDeadlineS = 24 * 3600;
+
+std::string StateName(v1::JobState s) {
+  const std::string full = v1::JobState_Name(s);  // JOB_SUCCEEDED
+  return full.rfind("JOB_", 0) == 0 ? full.substr(4) : full;
+}
+
+bool IsTerminal(v1::JobState s) {
+  return s == v1::JOB_SUCCEEDED || s == v1::JOB_FAILED || s == v1::JOB_CANCELLED;
+}
+
+std::unique_ptr<v1::JobService::Stub> Stub(const GlobalOptions& global) {
+  return v1::JobService::NewStub(MakeChannel(global));
+}
+
+nlohmann::json JobJson(const google::protobuf::Message& m) {
+  return nlohmann::json::parse(ToJson(m, /*pretty=*/false), nullptr, false);
+}
+
+// "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234"
+std::string ProgressText(const v1::JobProgress& p) {
+  std::ostringstream out;
+  out << (p.phase().empty() ? "-" : p.phase());
+  if (p.k() > 0) out << " k=" << p.k();
+  if (p.runs_total() > 0) out << " runs " << p.runs_done() << "/" << p.runs_total();
+  if (p.boxes_total() > 0) out << " boxes " << p.boxes_placed() << "/" << p.boxes_total();
+  if (p.best_score() > 0) out << " best " << std::fixed << std::setprecision(3) << p.best_score();
+  return out.str();
+}
+
+// Share of the work done, 0..1, for the bar.
+double Fraction(const v1::JobEvent& e) {
+  if (e.state() == v1::JOB_SUCCEEDED) return 1;
+  const v1::JobProgress& p = e.progress();
+  if (p.runs_total() <= 0) return 0;
+  // The sweep is most of the time; the last run's boxes move the bar within it.
+  double f = static_cast<double>(p.runs_done()) / p.runs_total();
+  if (p.runs_done() < p.runs_total() && p.boxes_total() > 0) {
+    f += (static_cast<double>(p.boxes_placed()) / p.boxes_total()) / p.runs_total();
+  }
+  return std::min(0.99, 0.95 * f);
+}
+
+// Prints one event: a redrawn bar on a terminal, a line otherwise.
+class ProgressPrinter {
+ public:
+  explicit ProgressPrinter(bool tty) : tty_(tty) {}
+  void Print(const v1::JobEvent& e) {
+    const std::string text = StateName(e.state()) + " " + ProgressText(e.progress());
+    if (!tty_) {
+      std::cout << text << std::endl;
+      return;
+    }
+    constexpr int kWidth = 30;
+    const int filled = static_cast<int>(Fraction(e) * kWidth + 0.5);
+    std::string bar = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "]";
+    std::ostringstream line;
+    line << bar << " " << std::setw(3) << static_cast<int>(Fraction(e) * 100 + 0.5) << "% "
+         << text;
+    std::string s = line.str();
+    if (s.size() < last_width_) s += std::string(last_width_ - s.size(), ' ');
+    last_width_ = line.str().size();
+    std::cout << "\r" << s << std::flush;
+    if (IsTerminal(e.state())) std::cout << "\n";
+  }
+
+ private:
+  bool tty_;
+  size_t last_width_ = 0;
+};
+
+// Follows `job_id` to its end; returns the final event in *last.
+grpc::Status Follow(const GlobalOptions& global, const std::string& job_id, bool print,
+                    v1::JobEvent* last) {
+  auto stub = Stub(global);
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(kDefaultWatchDeadlineS));
+  v1::WatchJobRequest request;
+  request.set_job_id(job_id);
+  std::unique_ptr<grpc::ClientReader<v1::JobEvent>> reader = stub->WatchJob(&context, request);
+  ProgressPrinter printer(isatty(STDOUT_FILENO) == 1 && !global.json);
+  v1::JobEvent event;
+  while (reader->Read(&event)) {
+    *last = event;
+    if (print && !global.json) printer.Print(event);
+  }
+  return reader->Finish();
+}
+
+int ExitForFinal(const v1::JobEvent& e) {
+  if (e.state() == v1::JOB_SUCCEEDED) return kOk;
+  if (e.state() == v1::JOB_FAILED && e.error().code() == grpc::StatusCode::INVALID_ARGUMENT) {
+    return kInvalidInput;
+  }
+  return kError;
+}
+
+void PrintFinal(const v1::JobEvent& e) {
+  if (e.state() == v1::JOB_FAILED) {
+    std::cerr << "palletctl: job " << e.job_id() << " FAILED: " << e.error().code_name() << ": "
+              << e.error().message() << "\n";
+  }
+}
+
+// Writes the job's result: a pallet plan as a Plan file, a truss plan as its
+// JSON; `path` empty = stdout.
+int WriteResult(const GlobalOptions& global, const v1::Job& job, const std::string& path) {
+  if (job.result().has_pallet()) {
+    const v1::Plan& plan = job.result().pallet().plan();
+    if (path.empty()) {
+      std::cout << ToJson(plan) << "\n";
+      return kOk;
+    }
+    if (absl::Status s = WriteJsonFile(path, plan); !s.ok()) {
+      return ReportLocalError(global, "cannot write plan", s, kError);
+    }
+    return kOk;
+  }
+  if (job.result().has_truss()) {
+    if (path.empty()) {
+      std::cout << job.result().truss().plan_json() << "\n";
+      return kOk;
+    }
+    std::ofstream out(path);
+    out << job.result().truss().plan_json() << "\n";
+    if (!out) {
+      return ReportLocalError(global, "cannot write plan", absl::UnknownError(path), kError);
+    }
+    return kOk;
+  }
+  std::cerr << "palletctl: job " << job.job_id() << " has no result\n";
+  return kError;
+}
+
+grpc::Status GetJob(const GlobalOptions& global, const std::string& id, bool with_result,
+                    v1::Job* job) {
+  auto stub = Stub(global);
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
+  v1::GetJobRequest request;
+  request.set_job_id(id);
+  request.set_include_result(with_result);
+  return stub->GetJob(&context, request, job);
+}
+
+// ---------------------------------------------------------------- submit
+
+struct SubmitArgs {
+  std::string path;
+  bool wait = false;
+  std::string plan_path;
+  std::string key;
+  std::string client;
+  PlanFlags flags;
+};
+
+absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
+  std::ifstream in(args.path);
+  if (!in) return absl::NotFoundError(args.path + ": cannot open");
+  std::stringstream text;
+  text << in.rdbuf();
+  const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
+  v1::JobRequest job;
+  if (j.is_object() && j.contains("parts") && j.contains("bins")) {
+    job.mutable_truss()->set_job_json(text.str());
+    return job;
+  }
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.path);
+  if (!order.ok()) return order.status();
+  args.flags.ApplyTo(order->mutable_options());
+  *job.mutable_pallet() = *std::move(order);
+  return job;
+}
+
+int RunSubmit(const GlobalOptions& global, const SubmitArgs& args) {
+  absl::StatusOr<v1::JobRequest> job = ReadJobFile(args);
+  if (!job.ok()) return ReportLocalError(global, "cannot read job", job.status(), kInvalidInput);
+  v1::SubmitJobRequest request;
+  *request.mutable_job() = *std::move(job);
+  request.set_idempotency_key(args.key);
+  request.set_client_id(args.client);
+  v1::SubmitJobResponse response;
+  {
+    auto stub = Stub(global);
+    grpc::ClientContext context;
+    SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
+    const grpc::Status status = stub->SubmitJob(&context, request, &response);
+    if (!status.ok()) return ReportRpcError(global, "SubmitJob", status);
+  }
+  const std::string& id = response.job().job_id();
+  if (!global.json) std::cout << id << std::endl;  // alone on the first line
+  if (!args.wait) {
+    if (global.json) {
+      PrintJson({{"job_id", id},
+                 {"created", response.created()},
+                 {"state", StateName(response.job().state())}});
+    }
+    return kOk;
+  }
+  v1::JobEvent last;
+  const grpc::Status watched = Follow(global, id, /*print=*/true, &last);
+  if (!watched.ok()) return ReportRpcError(global, "WatchJob", watched);
+  PrintFinal(last);
+  int code = ExitForFinal(last);
+  if (last.state() == v1::JOB_SUCCEEDED && !args.plan_path.empty()) {
+    v1::Job done;
+    const grpc::Status got = GetJob(global, id, true, &done);
+    if (!got.ok()) return ReportRpcError(global, "GetJob", got);
+    code = WriteResult(global, done, args.plan_path);
+  }
+  if (global.json) {
+    PrintJson({{"job_id", id},
+               {"created", response.created()},
+               {"state", StateName(last.state())},
+               {"final", JobJson(last)},
+               {"plan_file", args.plan_path},
+               {"exit_code", code}});
+  }
+  return code;
+}
+
+// ---------------------------------------------------------------- status / watch / cancel / result
+
+int RunStatus(const GlobalOptions& global, const std::string& id) {
+  v1::Job job;
+  const grpc::Status status = GetJob(global, id, false, &job);
+  if (!status.ok()) return ReportRpcError(global, "GetJob", status);
+  if (global.json) {
+    PrintJson(JobJson(job));
+  } else {
+    std::cout << StateName(job.state()) << "\n";
+  }
+  return kOk;
+}
+
+int RunWatch(const GlobalOptions& global, const std::string& id) {
+  v1::JobEvent last;
+  const grpc::Status status = Follow(global, id, /*print=*/true, &last);
+  if (!status.ok()) return ReportRpcError(global, "WatchJob", status);
+  PrintFinal(last);
+  if (global.json) PrintJson(JobJson(last));
+  return ExitForFinal(last);
+}
+
+int RunCancel(const GlobalOptions& global, const std::string& id) {
+  auto stub = Stub(global);
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
+  v1::CancelJobRequest request;
+  request.set_job_id(id);
+  v1::Job job;
+  const grpc::Status status = stub->CancelJob(&context, request, &job);
+  if (!status.ok()) return ReportRpcError(global, "CancelJob", status);
+  if (global.json) {
+    PrintJson(JobJson(job));
+  } else {
+    // A running job stops within 200 ms: say so instead of RUNNING.
+    std::cout << (job.state() == v1::JOB_RUNNING ? std::string("CANCELLING")
+                                                 : StateName(job.state()))
+              << "\n";
+  }
+  return kOk;
+}
+
+int RunResult(const GlobalOptions& global, const std::string& id, const std::string& path) {
+  v1::Job job;
+  const grpc::Status status = GetJob(global, id, true, &job);
+  if (!status.ok()) return ReportRpcError(global, "GetJob", status);
+  if (job.state() == v1::JOB_FAILED) {
+    std::cerr << "palletctl: job " << id << " FAILED: " << job.error().code_name() << ": "
+              << job.error().message() << "\n";
+    return job.error().code() == grpc::StatusCode::INVALID_ARGUMENT ? kInvalidInput : kError;
+  }
+  if (!job.result_stored()) {
+    std::cerr << "palletctl: job " << id << " is " << StateName(job.state())
+              << ": no result yet\n";
+    return kError;
+  }
+  if (job.state() == v1::JOB_CANCELLED) {
+    std::cerr << "palletctl: job " << id << " was CANCELLED: this is the best plan found before\n";
+  }
+  const int code = WriteResult(global, job, path);
+  return code == kOk && job.state() != v1::JOB_SUCCEEDED ? kError : code;
+}
+
+// ---------------------------------------------------------------- list
+
+struct ListArgs {
+  std::vector<std::string> states;
+  std::string client;
+  int limit = 50;
+};
+
+std::string FormatTime(int64_t unix_ms) {
+  if (unix_ms <= 0) return "-";
+  const std::time_t t = unix_ms / 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+int RunList(const GlobalOptions& global, const ListArgs& args) {
+  v1::ListJobsRequest request;
+  for (const std::string& s : args.states) {
+    v1::JobState state;
+    if (!v1::JobState_Parse("JOB_" + s, &state) || state == v1::JOB_STATE_UNSPECIFIED) {
+      std::cerr << "palletctl: --state " << s
+                << ": one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED\n";
+      return kUsage;
+    }
+    request.add_states(state);
+  }
+  request.set_client_id(args.client);
+  std::vector<v1::Job> jobs;
+  std::string token;
+  do {
+    auto stub = Stub(global);
+    grpc::ClientContext context;
+    SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
+    request.set_page_token(token);
+    request.set_page_size(std::min(args.limit - static_cast<int>(jobs.size()), 1000));
+    v1::ListJobsResponse response;
+    const grpc::Status status = stub->ListJobs(&context, request, &response);
+    if (!status.ok()) return ReportRpcError(global, "ListJobs", status);
+    for (const v1::Job& j : response.jobs()) jobs.push_back(j);
+    token = response.next_page_token();
+  } while (!token.empty() && static_cast<int>(jobs.size()) < args.limit);
+
+  if (global.json) {
+    nlohmann::json out = nlohmann::json::array();
+    for (const v1::Job& j : jobs) out.push_back(JobJson(j));
+    PrintJson(out);
+    return kOk;
+  }
+  std::cout << std::left << std::setw(18) << "JOB_ID" << std::setw(11) << "STATE"
+            << std::setw(8) << "KIND" << std::setw(9) << "ATTEMPTS" << std::setw(22)
+            << "CREATED" << "CLIENT\n";
+  for (const v1::Job& j : jobs) {
+    std::cout << std::left << std::setw(18) << j.job_id() << std::setw(11)
+              << StateName(j.state()) << std::setw(8)
+              << (j.kind() == v1::JOB_KIND_TRUSS ? "TRUSS" : "PALLET") << std::setw(9)
+              << j.attempts() << std::setw(22) << FormatTime(j.created_unix_ms()) << j.client_id()
+              << "\n";
+  }
+  return kOk;
+}
+
+}  // namespace
+
+Command RegisterSubmitCommand(CLI::App& root, const GlobalOptions& global) {
+  auto args = std::make_shared<SubmitArgs>();
+  CLI::App* sub = root.add_subcommand(
+      "submit",
+      "Submit a pallet order (or truss job) as a durable job; prints the job id alone on the "
+      "first line.");
+  sub->add_option("ORDER", args->path, "order file (PlanPalletRequest JSON) or truss job file")
+      ->required();
+  sub->add_flag("--wait", args->wait, "follow the job until it ends (a progress bar on a terminal)");
+  sub->add_option("-o,--output", args->plan_path, "with --wait: write the plan here");
+  sub->add_option("--key", args->key,
+                  "idempotency key: resubmitting the same order with it returns the same job");
+  sub->add_option("--client", args->client, "client id (default: your address)");
+  args->flags.AddTo(sub);
+  return {sub, [&global, args] { return RunSubmit(global, *args); }};
+}
+
+Command RegisterStatusCommand(CLI::App& root, const GlobalOptions& global) {
+  auto id = std::make_shared<std::string>();
+  CLI::App* sub = root.add_subcommand("status", "Print a job's state name.");
+  sub->add_option("JOB_ID", *id, "job id")->required();
+  return {sub, [&global, id] { return RunStatus(global, *id); }};
+}
+
+Command RegisterWatchCommand(CLI::App& root, const GlobalOptions& global) {
+  auto id = std::make_shared<std::string>();
+  CLI::App* sub = root.add_subcommand("watch", "Follow a job's progress until it ends.");
+  sub->add_option("JOB_ID", *id, "job id")->required();
+  return {sub, [&global, id] { return RunWatch(global, *id); }};
+}
+
+Command RegisterCancelCommand(CLI::App& root, const GlobalOptions& global) {
+  auto id = std::make_shared<std::string>();
+  CLI::App* sub = root.add_subcommand("cancel", "Cancel a queued or running job.");
+  sub->add_option("JOB_ID", *id, "job id")->required();
+  return {sub, [&global, id] { return RunCancel(global, *id); }};
+}
+
+Command RegisterResultCommand(CLI::App& root, const GlobalOptions& global) {
+  auto id = std::make_shared<std::string>();
+  auto path = std::make_shared<std::string>();
+  CLI::App* sub = root.add_subcommand("result", "Fetch a finished job's plan.");
+  sub->add_option("JOB_ID", *id, "job id")->required();
+  sub->add_option("-o,--output", *path, "write the plan here (default: stdout)");
+  return {sub, [&global, id, path] { return RunResult(global, *id, *path); }};
+}
+
+Command RegisterListCommand(CLI::App& root, const GlobalOptions& global) {
+  auto args = std::make_shared<ListArgs>();
+  CLI::App* sub = root.add_subcommand("list", "List jobs, newest first.");
+  sub->add_option("--state", args->states,
+                  "only jobs in this state (repeatable): QUEUED RUNNING SUCCEEDED FAILED "
+                  "CANCELLED");
+  sub->add_option("--client", args->client, "only this client's jobs");
+  sub->add_option("--limit", args->limit, "most jobs shown")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  return {sub, [&global, args] { return RunList(global, *args); }};
+}
+
+}  // namespace palletplan::palletctl
