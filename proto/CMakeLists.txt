@@ -9,6 +9,7 @@ set(PALLETPLAN_PROTOS
   palletplan/v1/pallet.proto
   palletplan/v1/jobs.proto
   palletplan/v1/sequence.proto
+  palletplan/v1/truss.proto
 )
 
 list(TRANSFORM PALLETPLAN_PROTOS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)

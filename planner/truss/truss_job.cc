@@ -107,7 +107,7 @@ const char* PartStatusName(PartStatus s) {
 }
 
 const char* BufferEventKindName(BufferEvent::Kind k) {
-  return k == BufferEvent::Kind::kEnter ? "ENTER" : "LEAVE";
+  return k == BufferEvent::Kind::kEnter ? "BUFFER_ENTER" : "BUFFER_LEAVE";
 }
 
 absl::Status ValidateParams(const TrussParams& p) {

@@ -230,7 +230,7 @@ struct BufferEvent {
   enum class Kind { kEnter, kLeave } kind = Kind::kEnter;
   std::string reason;      // why it entered (kEnter) / which bin it left to (kLeave)
 };
-const char* BufferEventKindName(BufferEvent::Kind k);  // "ENTER", "LEAVE"
+const char* BufferEventKindName(BufferEvent::Kind k);  // "BUFFER_ENTER", "BUFFER_LEAVE"
 
 struct TrussPlan {
   std::string job_id;
