@@ -37,6 +37,7 @@ if(TARGET palletplan_pipeline)
     request_log.cc
     server.cc
     services.cc
+    truss_plan_handler.cc
     verify_plan_handler.cc
     worker_pool.cc
   )

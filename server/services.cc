@@ -1,12 +1,16 @@
 #include "server/services.h"
 
 #include "server/pallet_service.h"
+#include "server/truss_plan_handler.h"
 
 namespace palletplan {
 
 absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) {
   // palletplan.v1.PalletService: PlanPallet, VerifyPlan.
   registry->Add(std::make_unique<PalletService>(env), "palletplan.v1.PalletService");
+
+  // palletplan.v1.TrussService: PlanTruss (truss bin placer + bin replay).
+  registry->Add(std::make_unique<TrussService>(env), "palletplan.v1.TrussService");
 
   // Other services of palletplan.v1 go here, one block each.
 
