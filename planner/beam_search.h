@@ -6,6 +6,7 @@
 //   using State = ...; using Child = ...;
 //   void Expand(const State&, std::vector<Child>&);   // appends children
 //   double Score(const State& parent, const Child&);  // global score of the child
+//   double Tiebreak(const Child&);                    // orders children of equal score
 //   uint64_t Key(const State& parent, const Child&);  // dedupe key of the child
 //   State Make(const State& parent, const Child&);
 //   double Score(const State&);                       // of a built state
@@ -46,6 +47,12 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
     int parent;
     Child child;
     double score;
+    double tiebreak;
+  };
+  // Children are ranked by score, then tiebreak, then generation order.
+  auto better = [](const Entry& a, const Entry& b) {
+    if (a.score != b.score) return a.score > b.score;
+    return a.tiebreak > b.tiebreak;
   };
   std::vector<Entry> entries;
   std::vector<Child> children;
@@ -72,7 +79,8 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
       }
       for (Child& c : children) {
         const double s = scheme.Score(beam[p], c);
-        entries.push_back({p, std::move(c), s});
+        const double t = scheme.Tiebreak(c);
+        entries.push_back({p, std::move(c), s, t});
       }
     }
     // Duplicate states (same key) are removed before selection; the first
@@ -84,14 +92,15 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
       auto [it, inserted] = first.emplace(key, e);
       if (inserted) {
         order.push_back(e);
-      } else if (entries[e].score > entries[it->second].score) {
+      } else if (better(entries[e], entries[it->second])) {
         std::replace(order.begin(), order.end(), it->second, e);
         it->second = e;
       }
     }
     const size_t keep = std::min<size_t>(order.size(), static_cast<size_t>(width));
     std::partial_sort(order.begin(), order.begin() + keep, order.end(), [&](int a, int b) {
-      if (entries[a].score != entries[b].score) return entries[a].score > entries[b].score;
+      if (better(entries[a], entries[b])) return true;
+      if (better(entries[b], entries[a])) return false;
       return a < b;
     });
     std::vector<State> next;

@@ -39,6 +39,17 @@ FeatureMaps FeatureMaps::Recompute(int64_t length_mm, int64_t width_mm, int reso
   return m;
 }
 
+namespace {
+
+// out[k] = max(a[k], a[k + off]) for k < m: the elementwise step of the
+// window maxima, built for AVX2 too and chosen at load time.
+__attribute__((target_clones("avx2", "default"))) void MaxShifted(const int32_t* a, int m,
+                                                                   int off, int32_t* out) {
+  for (int k = 0; k < m; ++k) out[k] = std::max(a[k], a[k + off]);
+}
+
+}  // namespace
+
 void WindowMax(const int32_t* in, int n, int shift, int w, int32_t* out,
                std::vector<int32_t>& tmp) {
   tmp.resize(2 * static_cast<size_t>(n));
@@ -48,14 +59,11 @@ void WindowMax(const int32_t* in, int n, int shift, int w, int32_t* out,
   int p = 1;
   for (int step = 0; 2 * p <= w; ++step, p *= 2) {
     int32_t* next = buf[step & 1];
-    const int m = n - p * shift;
-    for (int k = 0; k < m; ++k) next[k] = std::max(cur[k], cur[k + p * shift]);
+    MaxShifted(cur, n - p * shift, p * shift, next);
     cur = next;
   }
   // Two overlapping windows of p cover the window of w.
-  const int m = n - (w - 1) * shift;
-  const int off = (w - p) * shift;
-  for (int k = 0; k < m; ++k) out[k] = std::max(cur[k], cur[k + off]);
+  MaxShifted(cur, n - (w - 1) * shift, (w - p) * shift, out);
 }
 
 }  // namespace palletplan

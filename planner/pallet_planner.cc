@@ -32,6 +32,9 @@ class PalletScheme {
   }
   double Score(const State& parent, const Child& c) { return parent.GlobalScoreWith(problem_, c); }
   uint64_t Key(const State& parent, const Child& c) { return parent.HashWith(c); }
+  // Equal GlobalScores are common (every first box has density 1): the
+  // better drop by LocalScore goes first.
+  double Tiebreak(const Child& c) { return c.local_score; }
   State Make(const State& parent, const Child& c) {
     State s = parent;
     s.Apply(problem_, c);

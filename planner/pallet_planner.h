@@ -23,7 +23,9 @@ namespace palletplan {
 struct BeamSearchParams {
   // Grid of the pallet's top view, mm per cell (paper: 1 cm).
   int resolution_mm = 10;
-  // Heights within this tolerance count as one level (paper: 1 cm).
+  // Heights within this tolerance count as one level (paper: 1 cm): a
+  // neighbour whose top is at most this far above a drop's base is not a
+  // side support of it.
   int height_tolerance_mm = 10;
   // The k sweep: k = 1, 1 + k_step, ... <= k_max (paper: k_max = 25, step 5).
   int k_max = 25;

@@ -184,10 +184,13 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
       // it touches, unless the slide costs it base supports (interlock).
       const bool at_left = i == 0, at_right = i + fx >= nx;
       const bool at_front = j == 0, at_back = j + fy >= ny;
-      const bool left = at_left || s.v[(i - 1) * ny + j] > z;
-      const bool right = at_right || s.v[(i + fx) * ny + j] > z;
-      const bool front = at_front || s.r[i * ny + j - 1] > z;
-      const bool back = at_back || s.r[i * ny + j + fy] > z;
+      // A neighbour whose top is within the height tolerance of the base is
+      // on the same level, not beside the box (paper: 1 cm tolerance).
+      const int32_t level = z + p.height_tolerance_mm;
+      const bool left = at_left || s.v[(i - 1) * ny + j] > level;
+      const bool right = at_right || s.v[(i + fx) * ny + j] > level;
+      const bool front = at_front || s.r[i * ny + j - 1] > level;
+      const bool back = at_back || s.r[i * ny + j + fy] > level;
       const bool x_touch = left || right, y_touch = front || back;
       if (!(x_touch && y_touch) && !((x_touch || y_touch) && OnSeveralBoxes(i, j, fx, fy, z)))
         continue;
@@ -239,7 +242,10 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
       side_area += at_right ? x_face : right ? column_contact(i + fx, j, y, z) : 0;
       side_area += at_front ? y_face : front ? row_contact(j - 1, i, x, z) : 0;
       side_area += at_back ? y_face : back ? row_contact(j + fy, i, x, z) : 0;
-      const int sides = left + right + front + back;
+      // §III-F: "sides supported by other boxes" (the pallet bounds count
+      // for the surface support area only).
+      const int sides = (left && !at_left) + (right && !at_right) + (front && !at_front) +
+                        (back && !at_back);
 
       Candidate cand;
       cand.i = i;

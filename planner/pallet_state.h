@@ -42,8 +42,8 @@ struct Support {
 // The five local criteria of §III-F, each normalised to [0, 1].
 struct LocalCriteria {
   double base_supports = 0;    // supporters under >= 25 % of the base, / 4
-  double sides_supported = 0;  // sides touching a box or the pallet bounds, / 4
-  double surface_support = 0;  // share of base + side area touching
+  double sides_supported = 0;  // sides touching another box, / 4
+  double surface_support = 0;  // share of base + side area touching boxes, deck or bounds
   double base_height = 0;      // (max height - base height) / max height
   double volume = 0;           // volume / largest remaining box volume
 };

@@ -26,6 +26,7 @@ struct SubsetScheme {
   }
   double Score(const State& s, const Child& c) { return s.value + weights[c]; }
   uint64_t Key(const State& s, const Child& c) { return s.bits | (1u << c); }
+  double Tiebreak(const Child&) { return 0; }
   State Make(const State& s, const Child& c) { return {s.bits | (1u << c), s.value + weights[c]}; }
   double Score(const State& s) { return s.value; }
 };

@@ -49,13 +49,14 @@ TEST_F(LocalSearch, FirstBoxInTheCorner) {
   ASSERT_TRUE(d.has_value());
   // Deck = one support under the whole base: 1/4.
   EXPECT_DOUBLE_EQ(d->criteria.base_supports, 0.25);
-  // Left, front and back touch the pallet bounds (width 400 = box width).
-  EXPECT_DOUBLE_EQ(d->criteria.sides_supported, 0.75);
+  // Left, front and back touch the pallet bounds (width 400 = box width),
+  // but only other boxes count as side supports.
+  EXPECT_DOUBLE_EQ(d->criteria.sides_supported, 0.0);
   // (base 500*400 + left 400*200 + front/back 2 * 500*200) / (200000 + 2*(900)*200)
   EXPECT_NEAR(d->criteria.surface_support, (200000.0 + 80000 + 200000) / 560000.0, 1e-12);
   EXPECT_DOUBLE_EQ(d->criteria.base_height, 1.0);
   EXPECT_DOUBLE_EQ(d->criteria.volume, 1.0);  // A is the largest box
-  EXPECT_DOUBLE_EQ(d->local_score, 0.25 + 0.75 + 480000.0 / 560000.0 + 1.0 + 1.0);
+  EXPECT_DOUBLE_EQ(d->local_score, 0.25 + 0.0 + 480000.0 / 560000.0 + 1.0 + 1.0);
 }
 
 TEST_F(LocalSearch, BridgeCountsTwoBaseSupports) {
