@@ -135,6 +135,11 @@ void PlanFlags::AddTo(CLI::App* app) {
     if (robot_opt->count() > 0) o->set_robot_model(kRobots.at(*robot));
   });
 
+  appliers_.push_back(BindBool<Opts>(
+      app, "robot-constraint",
+      "robot-packability for --robot as a hard constraint on drops (default: off)", kPlanner,
+      [](Opts* o, bool v) { o->set_robot_constraint(v); }));
+
   AddReplayFlags<Opts>(app, &appliers_, [](Opts* o) { return o->mutable_replay(); });
 }
 

@@ -24,6 +24,14 @@ const char* StopName(v1::StopReason reason) {
   }
 }
 
+const char* RobotName(v1::RobotModel model) {
+  switch (model) {
+    case v1::ROBOT_MULTI_SIDED: return "multi-sided";
+    case v1::ROBOT_TOP_FRONT: return "top-front";
+    default: return "one-sided";
+  }
+}
+
 void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
                             const v1::Plan& plan) {
   out << "verdict:        " << v1::Verdict_Name(v.verdict());
@@ -86,6 +94,10 @@ void PrintPlanSummary(std::ostream& out, const v1::Plan& plan, double call_s) {
   if (m.stopped() != v1::STOP_NONE) {
     out << "stopped early:  " << StopName(m.stopped()) << " (best plan so far)\n";
   }
+  out << "loading order:  " << RobotName(plan.robot_model()) << " robot: "
+      << (plan.robot_packable() ? "packable in seq order" : "NOT robot-packable");
+  if (!plan.sequence_note().empty()) out << " (" << plan.sequence_note() << ")";
+  out << "\n";
   PrintVerificationLines(out, plan.verification(), plan);
   out << "runtime:        planning " << Fmt("%.2f", m.runtime_s()) << " s (best k "
       << m.best_k() << ")";
@@ -124,6 +136,7 @@ nlohmann::json VerificationSummaryJson(const v1::Verification& v, double call_s)
     max_disp = std::max(max_disp, b.displacement_mm());
     max_rot = std::max(max_rot, b.rotation_deg());
   }
+  out["verification"].erase("boxes");  // per-box list: see the plan file
   out["verification"]["largest_displacement_mm"] = max_disp;
   out["verification"]["largest_rotation_deg"] = max_rot;
   return out;
@@ -133,6 +146,9 @@ nlohmann::json PlanSummaryJson(const v1::Plan& plan, double call_s) {
   nlohmann::json out = VerificationSummaryJson(plan.verification(), call_s);
   out["order_id"] = plan.order_id();
   out["metrics"] = ProtoToJson(plan.metrics());
+  out["robot_model"] = v1::RobotModel_Name(plan.robot_model());
+  out["robot_packable"] = plan.robot_packable();
+  out["sequence_note"] = plan.sequence_note();
   nlohmann::json unplaced = nlohmann::json::array();
   for (const v1::Unplaced& u : plan.unplaced()) unplaced.push_back(ProtoToJson(u));
   out["unplaced"] = unplaced;
