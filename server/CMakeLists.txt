@@ -46,6 +46,7 @@ if(TARGET palletplan_pipeline)
   target_link_libraries(palletplan_server PUBLIC
     palletplan::convert palletplan::pipeline palletplan::proto
     gRPC::grpc++ gRPC::grpc++_reflection spdlog::spdlog Threads::Threads)
+  target_link_libraries(palletplan_server PUBLIC palletplan::jobs_rpc)
 
   add_executable(palletd main.cc)
   target_link_libraries(palletd PRIVATE palletplan::server CLI11::CLI11)

@@ -12,6 +12,7 @@
 #include <pthread.h>
 
 #include "CLI/CLI.hpp"
+#include "server/jobs/rpc/job_flags.h"
 #include "server/server.h"
 #include "server/server_options.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -51,6 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--grace-ms", grace_ms, "on SIGTERM, time running calls get to finish, ms")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  palletplan::jobs::AddJobFlags(app, &options.jobs);
   app.add_option("--log-level", options.log_level,
                  "trace, debug, info, warn, error, critical, off")
       ->capture_default_str()

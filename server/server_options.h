@@ -7,6 +7,7 @@
 #include <string>
 
 #include "planner/order.h"
+#include "server/jobs/rpc/job_service_options.h"
 #include "server/pipeline.h"
 
 namespace palletplan {
@@ -39,6 +40,9 @@ struct ServerOptions {
 
   // Server-side defaults of every request's pipeline options.
   PipelineOptions pipeline_defaults;
+
+  // Durable jobs (palletplan.v1.JobService): store, job workers, limits.
+  jobs::JobServiceOptions jobs;
 
   // The limits BuildOrder applies, from the fields above.
   OrderLimits order_limits() const {

@@ -9,9 +9,11 @@ namespace palletplan::jobs {
 
 // REQUIRES: `options` outlives the parse.
 inline void AddJobFlags(CLI::App& app, JobServiceOptions* options) {
+  if (options->store_path.empty()) options->store_path = DefaultStorePath();
   app.add_option("--store", options->store_path,
                  "job store (SQLite file, created on first start); default "
-                 "$XDG_STATE_HOME/palletplan/palletd-jobs.db or ./palletd-jobs.db");
+                 "$XDG_STATE_HOME/palletplan/palletd-jobs.db, else ./palletd-jobs.db")
+      ->capture_default_str();
   app.add_flag("!--no-jobs", options->enabled, "do not serve palletplan.v1.JobService");
   app.add_option("--job-workers", options->workers, "jobs planned at the same time")
       ->capture_default_str()

@@ -21,8 +21,8 @@ namespace palletplan::jobs {
 
 class JobServiceImpl final : public v1::JobService::Service {
  public:
-  // Opens (or creates) the SQLite store at options.store_path (default
-  // DefaultStorePath(), its directory created if missing), re-queues the jobs
+  // Opens (or creates) the SQLite store at options.store_path (empty =
+  // DefaultStorePath(); its directory is created if missing), re-queues the jobs
   // a crash left RUNNING and starts options.workers job workers running
   // MakeJobWork(env). Errors: the store's, naming the path (not a database,
   // read-only, in use, failed integrity check).

@@ -12,7 +12,9 @@ namespace palletplan::jobs {
 struct JobServiceOptions {
   // Serve palletplan.v1.JobService at all.
   bool enabled = true;
-  // The SQLite job store; created on first start. Empty = DefaultStorePath().
+  // The SQLite job store; created on first start. Empty = no JobService
+  // (in-process servers of tests); palletd's --store defaults to
+  // DefaultStorePath().
   std::string store_path;
   // Jobs planned at the same time (each runs its k sweep on plan_threads).
   // Separate from --workers, which bounds the synchronous PlanPallet calls.

@@ -7,7 +7,7 @@ namespace palletplan::jobs {
 
 absl::Status RegisterJobService(const ServiceEnv* env, const JobServiceOptions& options,
                                 ServiceRegistry* registry) {
-  if (!options.enabled) return absl::OkStatus();
+  if (!options.enabled || options.store_path.empty()) return absl::OkStatus();
   JobWorkEnv work_env;
   work_env.pipeline_defaults = env->options.pipeline_defaults;
   work_env.order_limits = env->options.order_limits();
