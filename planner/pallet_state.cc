@@ -85,30 +85,66 @@ void PalletState::FindSupports(const Box& fp, std::vector<Support>& out) const {
 }
 
 template <typename Fn>
-bool PalletState::ForEachLoadIncrement(int64_t weight_g, const std::vector<Support>& supports,
-                                       Fn&& fn) const {
+bool PalletState::ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
+                                       const std::vector<Support>& supports, Fn&& fn) const {
   // Supporters always have lower indices than the boxes on them, so taking
   // the highest pending index first sees every contribution to it.
-  std::map<int32_t, double, std::greater<>> pending;
-  auto spread = [&](double load, const std::vector<Support>& under) {
+  std::map<int32_t, Load, std::greater<>> pending;
+  auto spread = [&](double g, const Box& upper, const std::vector<Support>& under) {
     int64_t total = 0;
     for (const Support& s : under) total += s.area_mm2;
-    for (const Support& s : under)
-      if (s.index != FeatureMaps::kDeck) pending[s.index] += load * s.area_mm2 / total;
+    for (const Support& s : under) {
+      if (s.index == FeatureMaps::kDeck) continue;
+      const Box& b = boxes_[s.index].box;
+      const double cx = (std::max(upper.x, b.x) + std::min(upper.max_x(), b.max_x())) / 2.0;
+      const double cy = (std::max(upper.y, b.y) + std::min(upper.max_y(), b.max_y())) / 2.0;
+      const double share = g * s.area_mm2 / total;
+      Load& l = pending[s.index];
+      l.g += share;
+      l.mx += share * cx;
+      l.my += share * cy;
+    }
   };
-  spread(static_cast<double>(weight_g), supports);
+  spread(static_cast<double>(weight_g), footprint, supports);
   while (!pending.empty()) {
     auto [k, load] = *pending.begin();
     pending.erase(pending.begin());
     if (!fn(k, load)) return false;
-    spread(load, boxes_[k].supports);
+    spread(load.g, boxes_[k].box, boxes_[k].supports);
   }
   return true;
 }
 
-bool PalletState::LoadFits(int64_t weight_g, const std::vector<Support>& supports) const {
-  return ForEachLoadIncrement(weight_g, supports, [&](int32_t k, double load) {
-    return load <= boxes_[k].capacity_g + 1e-6;
+bool PalletState::Balanced(const Problem& problem, int32_t k, double cx, double cy) const {
+  const PlacedBox& pb = boxes_[k];
+  if (pb.box.z == 0) return true;  // on the deck: the whole base is support
+  const double mx = problem.params.com_margin_fraction * pb.box.size_x;
+  const double my = problem.params.com_margin_fraction * pb.box.size_y;
+  bool q[4] = {false, false, false, false};
+  for (const Support& s : pb.supports) {
+    const Box& b = boxes_[s.index].box;
+    const double x0 = std::max(pb.box.x, b.x), x1 = std::min(pb.box.max_x(), b.max_x());
+    const double y0 = std::max(pb.box.y, b.y), y1 = std::min(pb.box.max_y(), b.max_y());
+    const bool lo_x = x0 <= cx - mx, hi_x = x1 >= cx + mx;
+    const bool lo_y = y0 <= cy - my, hi_y = y1 >= cy + my;
+    q[0] |= lo_x && lo_y;
+    q[1] |= hi_x && lo_y;
+    q[2] |= lo_x && hi_y;
+    q[3] |= hi_x && hi_y;
+  }
+  return q[0] && q[1] && q[2] && q[3];
+}
+
+bool PalletState::LoadFits(const Problem& problem, int64_t weight_g, const Box& footprint,
+                           const std::vector<Support>& supports) const {
+  return ForEachLoadIncrement(weight_g, footprint, supports, [&](int32_t k, const Load& d) {
+    const PlacedBox& b = boxes_[k];
+    if (d.g > b.capacity_g + 1e-6) return false;
+    const double own = static_cast<double>(b.weight_g);
+    const double m = own + b.carried_g + d.g;
+    const double cx = (own * (b.box.x + b.box.size_x / 2.0) + b.carried_mx + d.mx) / m;
+    const double cy = (own * (b.box.y + b.box.size_y / 2.0) + b.carried_my + d.my) / m;
+    return Balanced(problem, k, cx, cy);
   });
 }
 
@@ -295,7 +331,7 @@ void PalletState::FindDrops(const Problem& problem, int orientation, int k_local
       for (const PlacedBox& b : boxes_) placed.push_back(b.box);
       if (!problem.params.drop_filter(placed, d.box)) continue;
     }
-    if (!LoadFits(ct.weight_g, d.supports)) continue;
+    if (!LoadFits(problem, ct.weight_g, d.box, d.supports)) continue;
     d.criteria = c.criteria;
     d.local_score = c.score;
     chosen.emplace_back(c.i, c.j);
@@ -317,7 +353,7 @@ std::optional<Drop> PalletState::DropAt(const Problem& problem, int orientation,
     d.type = o.type;
     d.box = Box{x, y, c.z, o.sx, o.sy, o.sz};
     FindSupports(d.box, d.supports);
-    if (!LoadFits(ct.weight_g, d.supports)) return std::nullopt;
+    if (!LoadFits(problem, ct.weight_g, d.box, d.supports)) return std::nullopt;
     d.criteria = c.criteria;
     d.local_score = c.score;
     return d;
@@ -347,8 +383,12 @@ uint64_t PalletState::HashWith(const Drop& d) const {
 void PalletState::Apply(const Problem& problem, const Drop& d) {
   const Orientation& o = problem.orientations[d.orientation];
   const CaseType& ct = problem.order->case_types[o.type];
-  ForEachLoadIncrement(ct.weight_g, d.supports, [&](int32_t k, double load) {
-    boxes_[k].capacity_g -= load;
+  ForEachLoadIncrement(ct.weight_g, d.box, d.supports, [&](int32_t k, const Load& l) {
+    PlacedBox& b = boxes_[k];
+    b.capacity_g -= l.g;
+    b.carried_g += l.g;
+    b.carried_mx += l.mx;
+    b.carried_my += l.my;
     return true;
   });
   const int32_t index = static_cast<int32_t>(boxes_.size());

@@ -65,6 +65,14 @@ struct PlacedBox {
   int64_t weight_g = 0;
   double capacity_g = kUnlimited;  // weight that may still be put on it (g)
   std::vector<Support> supports;     // what it stands on
+  // Weight carried from the boxes above (g) and its moment about the origin
+  // (g·mm), where the uniform-distribution model applies it.
+  double carried_g = 0, carried_mx = 0, carried_my = 0;
+};
+
+// A load increment: weight (g) and its moment about the origin (g·mm).
+struct Load {
+  double g = 0, mx = 0, my = 0;
 };
 
 // A valid position in a drop map, before the k_local best are chosen.
@@ -118,9 +126,13 @@ class PalletState {
   // (the capacity of the topmost box there, or of the deck).
   double WeightMap(int i, int j) const;
 
-  // True when `weight_g` can be added on `supports` without any box below
-  // (directly or through others) carrying more than its max load on top.
-  bool LoadFits(int64_t weight_g, const std::vector<Support>& supports) const;
+  // True when a box of `weight_g` at `footprint` can be added on `supports`
+  // without any box below (directly or through others) carrying more than
+  // its max load on top, or tipping: the centre of mass of each box below
+  // with all it carries must stay over its own support (with the margin of
+  // the params).
+  bool LoadFits(const Problem& problem, int64_t weight_g, const Box& footprint,
+                const std::vector<Support>& supports) const;
 
  private:
   // Fills scratch.candidates with every position of the drop map that meets
@@ -133,11 +145,17 @@ class PalletState {
   // The boxes under `footprint` whose top is at footprint.z, with contact
   // areas (or the deck at z = 0).
   void FindSupports(const Box& footprint, std::vector<Support>& out) const;
-  // Walks the load increment of `weight_g` put on `supports` down through the
-  // boxes below, calling fn(box index, increment in g) once per box, highest
-  // index first; stops early when fn returns false. Returns false if it did.
+  // Walks the load of `weight_g` at `footprint` put on `supports` down
+  // through the boxes below, calling fn(box index, Load) once per box,
+  // highest index first; stops early when fn returns false (and returns
+  // false). Each box passes what it receives to its supporters in proportion
+  // to contact area, applied at the contact centroids.
   template <typename Fn>
-  bool ForEachLoadIncrement(int64_t weight_g, const std::vector<Support>& supports, Fn&& fn) const;
+  bool ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
+                            const std::vector<Support>& supports, Fn&& fn) const;
+  // Whether box k, with its centre of mass at (cx, cy) (mm), stands on its
+  // supports with the margin: contact in all four quadrants around it.
+  bool Balanced(const Problem& problem, int32_t k, double cx, double cy) const;
 
   FeatureMaps maps_;
   std::vector<PlacedBox> boxes_;

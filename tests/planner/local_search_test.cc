@@ -93,8 +93,9 @@ TEST_F(LocalSearch, LoadIsPassedDownThroughBoxes) {
   EXPECT_NEAR(state_->boxes()[0].capacity_g, 2000.0, 1e-6);
   // On the second C (no limit of its own) only what A can still carry fits.
   const std::vector<internal::Support> on_c2 = {{2, 400 * 400}};
-  EXPECT_TRUE(state_->LoadFits(1500, on_c2));
-  EXPECT_FALSE(state_->LoadFits(3000, on_c2));
+  const Box top{0, 0, 400, 400, 400, 100};
+  EXPECT_TRUE(state_->LoadFits(*problem_, 1500, top, on_c2));
+  EXPECT_FALSE(state_->LoadFits(*problem_, 3000, top, on_c2));
 }
 
 // Stacks in the corner of a 700 x 700 pallet (the corner drop touches the
@@ -126,6 +127,33 @@ TEST_F(SupportRules, TwoOppositeEdgesMustBeSupported) {
   EXPECT_FALSE(OnTop(500, 500, 600, 600).has_value());
   // On 600 x 500 the left and right edges are supported.
   EXPECT_TRUE(OnTop(600, 500, 600, 600).has_value());
+}
+
+TEST_F(SupportRules, ALoadOnTopMustNotTipTheBoxBelow) {
+  // U 300 x 700 carries D 400 x 700 (1 kg) over [0, 300): D's centre (200)
+  // is over U. A second box on D's overhanging end moves the combined centre
+  // of D past U's edge: D would tip, so that drop is rejected.
+  testing::OrderMaker m(700, 700, 1000);
+  m.Add("U", 300, 700, 100, 1).Add("D", 400, 700, 100, 1).Add("W", 100, 700, 100, 1, 5.0);
+  const Order order = m.Build();
+  Problem problem(order, BeamSearchParams{});
+  PalletState state(problem);
+  internal::Scratch s;
+  state.Apply(problem, *state.DropAt(problem, 0, 0, 0, s));
+  int d_ori = -1;
+  for (int o = 0; o < static_cast<int>(problem.orientations.size()); ++o) {
+    if (problem.orientations[o].turned) continue;
+    if (problem.orientations[o].type == 1) d_ori = o;
+  }
+  std::optional<Drop> d = state.DropAt(problem, d_ori, 0, 0, s);
+  ASSERT_TRUE(d.has_value());
+  state.Apply(problem, *d);
+  // W (5 kg) at x = 300 sits fully on D's overhang [300, 400): D + W centre
+  // = (1 * 200 + 5 * 350) / 6 = 325 > 300.
+  const Box w_box{300, 0, 200, 100, 700, 100};
+  EXPECT_FALSE(state.LoadFits(problem, 5000, w_box, {{1, 100 * 700}}));
+  // At x = 0 it is over U: fine.
+  EXPECT_TRUE(state.LoadFits(problem, 5000, Box{0, 0, 200, 100, 700, 100}, {{1, 100 * 700}}));
 }
 
 TEST_F(SupportRules, CentreOfMassMustBeOverTheSupportWithMargin) {
