@@ -84,6 +84,7 @@ class World {
   World(const ReplayParams& params, double time_step_s)
       : time_step_(static_cast<btScalar>(time_step_s)),
         body_friction_(static_cast<btScalar>(std::sqrt(params.friction))),
+        side_clearance_mm_(params.side_clearance_mm),
         config_(std::make_unique<btDefaultCollisionConfiguration>()),
         dispatcher_(std::make_unique<btCollisionDispatcher>(config_.get())),
         broadphase_(std::make_unique<btDbvtBroadphase>()),
@@ -91,10 +92,20 @@ class World {
         world_(std::make_unique<btDiscreteDynamicsWorld>(dispatcher_.get(), broadphase_.get(),
                                                          solver_.get(), config_.get())) {
     world_->setGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
+    // Only active bodies update their bounding boxes: with Bullet's default
+    // (all) every frozen or static box re-enters the broadphase's dynamic set
+    // every step, and the step costs O(all boxes) instead of O(simulated).
+    world_->setForceUpdateAllAabbs(false);
     btContactSolverInfo& info = world_->getSolverInfo();
     info.m_numIterations = params.solver_iterations;
     info.m_solverMode |= SOLVER_USE_2_FRICTION_DIRECTIONS;
     info.m_solverMode &= ~SOLVER_RANDMIZE_ORDER;
+    // Split impulse for every penetration (Bullet's default only below 4 cm):
+    // resting contacts are pushed apart in position, not in velocity, so a
+    // box set down exactly touching is still after one step instead of
+    // bouncing at millimetres per second for a dozen steps.
+    info.m_splitImpulse = 1;
+    info.m_splitImpulsePenetrationThreshold = 0;
   }
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -165,6 +176,7 @@ class World {
 
   // One fixed step (maxSubSteps = 0: the step is taken as given).
   void Step() { world_->stepSimulation(time_step_, 0, time_step_); }
+  int NumManifolds() const { return dispatcher_->getNumManifolds(); }
 
  private:
   struct Entry {
@@ -178,7 +190,14 @@ class World {
 
   Entry MakeEntry(const Box& box_mm, double mass_kg, const btTransform& pose) const {
     Entry e;
-    const btVector3 half = HalfExtentsM(box_mm);
+    btVector3 half = HalfExtentsM(box_mm);
+    if (mass_kg > 0) {
+      // Side clearance: neighbours placed exactly side by side do not touch
+      // (their side contacts carry no load but make the solver jitter).
+      const btScalar d = static_cast<btScalar>(side_clearance_mm_ * 0.5 * kMmToM);
+      half.setX(std::max(half.x() - d, half.x() * 0.5f));
+      half.setY(std::max(half.y() - d, half.y() * 0.5f));
+    }
     e.shape = std::make_unique<btBoxShape>(half);
     const btScalar min_half = std::min(half.x(), std::min(half.y(), half.z()));
     e.shape->setMargin(std::min(static_cast<btScalar>(kMaxMarginM), min_half * 0.2f));
@@ -201,6 +220,7 @@ class World {
 
   const btScalar time_step_;
   const btScalar body_friction_;
+  const double side_clearance_mm_;
   // Declaration order = construction order; destruction runs backwards, so
   // the entries (bodies) go first, then the world, then its helpers.
   std::unique_ptr<btDefaultCollisionConfiguration> config_;
@@ -252,6 +272,7 @@ class Simulation {
         gone_(n_, false),
         moving_(n_, false),
         reference_(n_),
+        window_pose_(n_),
         max_disp_mm_(n_, 0.0),
         max_rot_deg_(n_, 0.0),
         moved_(n_, false) {
@@ -276,6 +297,7 @@ class Simulation {
   void Add(int i) {
     const SceneBody& b = in_.scene.bodies[i];
     handle_[i] = world_.AddBody(b.box, b.mass_kg, reference_[i]);
+    window_pose_[i] = reference_[i];
     active_dirty_ = true;
   }
   bool added(int i) const { return handle_[i] >= 0; }
@@ -287,6 +309,7 @@ class Simulation {
     if (!added(i) || gone_[i] || world_.frozen(handle_[i]) == frozen) return;
     world_.SetFrozen(handle_[i], frozen);
     moving_[i] = false;
+    window_pose_[i] = world_.body(handle_[i]).getWorldTransform();
     active_dirty_ = true;
   }
 
@@ -301,12 +324,20 @@ class Simulation {
     }
   }
 
-  // Steps at least min_steps and at most max_steps, ending early once every
-  // simulated body was at rest for rest_steps steps in a row; with
-  // `end_on_move` also at the first body past a threshold.
+  // Steps at least min_steps and at most max_steps. Rest is judged over
+  // windows of rest_steps steps (Bullet's resting contacts jitter, so the
+  // mean velocity over a window is used, not the velocity of one step): the
+  // settle ends at the end of the first window, after min_steps, in which
+  // every simulated body moved less than rest_linear_mm_s and turned less
+  // than rest_angular_deg_s on average. With `end_on_move` it also ends at the
+  // first body past a threshold.
   SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move) {
     SettleOutcome out;
-    int rest_run = 0;
+    RefreshActive();
+    for (int i : active_) window_pose_[i] = world_.body(handle_[i]).getWorldTransform();
+    const double window_s = p_.rest_steps * dt_;
+    const double max_window_mm = p_.rest_linear_mm_s * window_s;
+    const double max_window_deg = p_.rest_angular_deg_s * window_s;
     for (int s = 0; s < max_steps; ++s) {
       if (steps_ % kStopPollEverySteps == 0 && stop_.stop_requested()) {
         out.stopped = true;
@@ -315,14 +346,23 @@ class Simulation {
       RefreshActive();
       world_.Step();
       ++steps_;
-      bool at_rest = true;
       for (int i : active_) {
         if (!Check(i, &out)) return out;
-        if (moving_[i]) at_rest = false;
       }
       if (out.first_mover >= 0 && end_on_move) return out;
-      rest_run = at_rest ? rest_run + 1 : 0;
-      if (s + 1 >= min_steps && rest_run >= p_.rest_steps) {
+      if ((s + 1) % p_.rest_steps != 0) continue;
+      bool at_rest = true;
+      for (int i : active_) {
+        if (gone_[i]) continue;
+        const btTransform& t = world_.body(handle_[i]).getWorldTransform();
+        const double mm = double((t.getOrigin() - window_pose_[i].getOrigin()).length()) / kMmToM;
+        const double deg =
+            RotationAngle(window_pose_[i].getRotation().inverse() * t.getRotation()) * kRadToDeg;
+        moving_[i] = mm > max_window_mm || deg > max_window_deg;
+        at_rest = at_rest && !moving_[i];
+        window_pose_[i] = t;
+      }
+      if (at_rest && s + 1 >= min_steps) {
         out.at_rest = true;
         return out;
       }
@@ -375,8 +415,6 @@ class Simulation {
       moved_[i] = true;
       if (out->first_mover < 0) out->first_mover = i;
     }
-    moving_[i] = v.length() * 1000.0 > p_.rest_linear_mm_s ||
-                 w.length() * kRadToDeg > p_.rest_angular_deg_s;
     if (t.getOrigin().z() < out_of_world_z_m_) {
       world_.Remove(handle_[i]);
       gone_[i] = true;
@@ -405,6 +443,7 @@ class Simulation {
   std::vector<bool> gone_;
   std::vector<bool> moving_;
   std::vector<btTransform> reference_;
+  std::vector<btTransform> window_pose_;  // pose at the start of the rest window
   std::vector<double> max_disp_mm_, max_rot_deg_;
   std::vector<bool> moved_;
   std::vector<int> active_;
@@ -777,6 +816,7 @@ absl::Status ValidateParams(const ReplayParams& p) {
   check("max_rotation_deg", p.max_rotation_deg, 0, 180, true);
   check("runaway_speed_m_s", p.runaway_speed_m_s, 0, 1e6, true);
   check("support_gap_mm", p.support_gap_mm, 0, 1000, false);
+  check("side_clearance_mm", p.side_clearance_mm, 0, 5, false);
   if (p.transport_test) {
     check("transport_max_g", p.transport_max_g, 0, 10, true);
     check("transport_step_g", p.transport_step_g, 0, 10, true);

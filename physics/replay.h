@@ -32,12 +32,12 @@ struct ReplayParams {
   // tipping or sliding is never at rest, so it runs the whole time.
   double settle_per_box_s = 0.25;
   double final_settle_s = 2.0;
-  double settle_min_per_box_s = 0.025;
+  double settle_min_per_box_s = 0.05;
   double final_settle_min_s = 0.25;
   // At rest: every simulated box slower than these (mm/s, degrees/s).
   double rest_linear_mm_s = 2.0;
   double rest_angular_deg_s = 0.5;
-  int rest_steps = 3;
+  int rest_steps = 6;
   // Build speed-up: while box k settles, only box k, the boxes that carry it
   // (transitively, down to the deck, from the planned geometry) and boxes not
   // yet at rest are simulated; the other, settled boxes are frozen in place
@@ -54,6 +54,11 @@ struct ReplayParams {
   // Pre-check: a box is supported when the top of the deck or of an earlier
   // box lies at most this far below its base (and under part of its base).
   double support_gap_mm = 2.0;
+  // Each dynamic box is simulated this much narrower in x and in y (half on
+  // either side; its height is exact), so that neighbours planned exactly
+  // side by side do not touch: such contacts carry no load but make Bullet's
+  // solver jitter. It moves a support edge by a quarter of a millimetre.
+  double side_clearance_mm = 0.5;
   // Verdict thresholds: a box that moved more than this, or turned more than
   // this, has moved; the load is UNSTABLE.
   double max_displacement_mm = 10.0;

@@ -1,0 +1,189 @@
+// replay_bench: wall time of the physics replay (build sequence + settle, and
+// separately the transport test) on generated stable pallets, or on plan
+// files.
+//
+//   replay_bench [--reps N] [--transport] [--full] [--only NAME]
+//       generated pallets: column grids and interlocked (brick) stacks of
+//       50 and 600 boxes
+//   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]
+//       plan files in the FORMATS.md shape; masses from the order's items
+//       (by sku), or from a placement's "weight_kg" when it has one.
+//
+// --full turns off freezing of settled boxes (every placed box simulated every
+// step) to compare. Prints one line per case: boxes, verdict, steps, simulated
+// seconds, median wall seconds over the repetitions, first mover.
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <ctime>
+#include <fstream>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "nlohmann/json.hpp"
+#include "physics/replay.h"
+#include "planner/plan.h"
+
+namespace {
+
+using palletplan::Box;
+using palletplan::Placement;
+using palletplan::Plan;
+namespace physics = palletplan::physics;
+
+// Layers of an nx x ny grid of boxes (sx, sy, sz), filled in loading order
+// until `count` boxes. With `brick`, every odd layer is shifted by half a box
+// along x, so each of its boxes stands on two, with a half-length box at
+// either end of each row (a full cover, every box fully supported).
+Plan GridPallet(int count, int64_t sx, int64_t sy, int64_t sz, int nx, int ny, bool brick,
+                int64_t weight_g) {
+  Plan plan;
+  plan.order_id = "generated";
+  plan.pallet = {nx * sx, ny * sy, 100000, 0};
+  int seq = 1;
+  auto add = [&](int64_t x, int64_t y, int64_t z, int64_t len) {
+    Placement p;
+    p.seq = seq++;
+    p.sku = len == sx ? "B" : "H";
+    p.box = Box{x, y, z, len, sy, sz};
+    p.weight_g = len == sx ? weight_g : weight_g / 2;
+    plan.placements.push_back(p);
+  };
+  for (int layer = 0; seq <= count; ++layer) {
+    const bool shifted = brick && (layer % 2 == 1);
+    for (int j = 0; j < ny && seq <= count; ++j) {
+      if (!shifted) {
+        for (int i = 0; i < nx && seq <= count; ++i) add(i * sx, j * sy, layer * sz, sx);
+        continue;
+      }
+      add(0, j * sy, layer * sz, sx / 2);
+      for (int i = 0; i < nx - 1 && seq <= count; ++i) {
+        add(sx / 2 + i * sx, j * sy, layer * sz, sx);
+      }
+      if (seq <= count) add(nx * sx - sx / 2, j * sy, layer * sz, sx / 2);
+    }
+  }
+  return plan;
+}
+
+bool ReadPlan(const std::string& plan_path, const std::string& order_path, Plan* plan) {
+  std::ifstream pf(plan_path), of(order_path);
+  if (!pf || !of) {
+    std::fprintf(stderr, "cannot open %s or %s\n", plan_path.c_str(), order_path.c_str());
+    return false;
+  }
+  const nlohmann::json pj = nlohmann::json::parse(pf, nullptr, false);
+  const nlohmann::json oj = nlohmann::json::parse(of, nullptr, false);
+  if (pj.is_discarded() || oj.is_discarded()) {
+    std::fprintf(stderr, "bad JSON in %s or %s\n", plan_path.c_str(), order_path.c_str());
+    return false;
+  }
+  std::map<std::string, double> weight_kg;
+  for (const auto& item : oj.value("items", nlohmann::json::array())) {
+    weight_kg[item.value("sku", "")] = item.value("weight_kg", 0.0);
+  }
+  const auto& pal = pj.contains("pallet") ? pj["pallet"] : oj["pallet"];
+  plan->order_id = pj.value("order_id", "");
+  plan->pallet.length_mm = static_cast<int64_t>(pal.value("length_mm", 0.0));
+  plan->pallet.width_mm = static_cast<int64_t>(pal.value("width_mm", 0.0));
+  plan->pallet.max_load_height_mm = static_cast<int64_t>(pal.value("max_load_height_mm", 0.0));
+  for (const auto& p : pj.value("placements", nlohmann::json::array())) {
+    Placement pl;
+    pl.seq = p.value("seq", 0);
+    pl.sku = p.value("sku", "");
+    pl.box = Box{static_cast<int64_t>(p.value("x_mm", 0.0)),
+                 static_cast<int64_t>(p.value("y_mm", 0.0)),
+                 static_cast<int64_t>(p.value("z_mm", 0.0)),
+                 static_cast<int64_t>(p.value("size_x_mm", 0.0)),
+                 static_cast<int64_t>(p.value("size_y_mm", 0.0)),
+                 static_cast<int64_t>(p.value("size_z_mm", 0.0))};
+    const double kg = p.contains("weight_kg") ? p.value("weight_kg", 0.0) : weight_kg[pl.sku];
+    pl.weight_g = static_cast<int64_t>(kg * 1000 + 0.5);
+    plan->placements.push_back(pl);
+  }
+  return true;
+}
+
+// CPU time of this thread: on a shared machine this, not wall time, shows
+// what the replay costs.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec + ts.tv_nsec * 1e-9;
+}
+
+void Run(const std::string& name, const Plan& plan, const physics::ReplayParams& params,
+         int reps) {
+  std::vector<double> walls, cpus;
+  physics::StabilityReport last;
+  for (int r = 0; r < reps; ++r) {
+    const double cpu0 = ThreadCpuSeconds();
+    auto report = physics::Replay(plan, params);
+    cpus.push_back(ThreadCpuSeconds() - cpu0);
+    if (!report.ok()) {
+      std::printf("%-28s rejected: %s\n", name.c_str(), std::string(report.status().message()).c_str());
+      return;
+    }
+    walls.push_back(report->wall_s);
+    last = *report;
+  }
+  std::sort(walls.begin(), walls.end());
+  std::sort(cpus.begin(), cpus.end());
+  std::printf("%-24s boxes %4zu  %-8s steps %6d  sim %6.2f s  wall med %7.4f s min %7.4f s  cpu med %7.4f s",
+              name.c_str(), plan.placements.size(), physics::VerdictName(last.verdict), last.steps,
+              last.simulated_s, walls[walls.size() / 2], walls.front(), cpus[cpus.size() / 2]);
+  if (last.first_moved_index >= 0) std::printf("  first mover %d", last.first_moved_index);
+  for (const auto& t : last.transport) std::printf("  %s %.2fg", t.direction.c_str(), t.held_g);
+  std::printf("\n");
+  std::fflush(stdout);
+  if (last.verdict == physics::Verdict::kUnstable) std::printf("    reason: %s\n", last.reason.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  int reps = 5;
+  physics::ReplayParams params;
+  params.transport_test = false;
+  std::vector<std::string> files;
+  std::string only;  // run only the generated cases whose name contains this
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--reps" && i + 1 < argc) {
+      reps = std::max(1, std::atoi(argv[++i]));
+    } else if (a == "--transport") {
+      params.transport_test = true;
+    } else if (a == "--only" && i + 1 < argc) {
+      only = argv[++i];
+    } else if (a == "--full") {
+      params.freeze_settled = false;
+    } else if (a == "-h" || a == "--help") {
+      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--only NAME] [PLAN.json ORDER.json]...\n");
+      return 0;
+    } else {
+      files.push_back(a);
+    }
+  }
+  if (files.size() % 2 != 0) {
+    std::fprintf(stderr, "plan files come in pairs: PLAN.json ORDER.json\n");
+    return 2;
+  }
+  std::printf("replay_bench: reps %d, transport %s, freeze_settled %s\n", reps,
+              params.transport_test ? "on" : "off", params.freeze_settled ? "on" : "off");
+  auto want = [&](const char* name) { return std::string(name).find(only) != std::string::npos; };
+  if (files.empty()) {
+    // 50 boxes: 300 x 200 x 200 mm, 4 x 4 per layer (1200 x 800), 10 kg.
+    if (want("columns-50")) Run("columns-50", GridPallet(50, 300, 200, 200, 4, 4, false, 10000), params, reps);
+    if (want("brick-50")) Run("brick-50", GridPallet(50, 300, 200, 200, 4, 4, true, 10000), params, reps);
+    // 600 boxes: 150 x 100 x 100 mm, 8 x 8 per layer, 2 kg.
+    if (want("columns-600")) Run("columns-600", GridPallet(600, 150, 100, 100, 8, 8, false, 2000), params, reps);
+    if (want("brick-600")) Run("brick-600", GridPallet(600, 150, 100, 100, 8, 8, true, 2000), params, reps);
+  }
+  for (size_t i = 0; i + 1 < files.size(); i += 2) {
+    Plan plan;
+    if (!ReadPlan(files[i], files[i + 1], &plan)) return 1;
+    Run(files[i], plan, params, reps);
+  }
+  return 0;
+}
