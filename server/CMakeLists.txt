@@ -35,6 +35,7 @@ if(TARGET palletplan_pipeline)
     plan_pallet_handler.cc
     request_checks.cc
     request_log.cc
+    sequence_plan_handler.cc
     server.cc
     services.cc
     truss_plan_handler.cc

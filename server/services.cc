@@ -3,6 +3,7 @@
 #include "planner/status.h"
 #include "server/jobs/rpc/register_job_service.h"
 #include "server/pallet_service.h"
+#include "server/sequence_plan_handler.h"
 #include "server/truss_plan_handler.h"
 
 namespace palletplan {
@@ -16,6 +17,10 @@ absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) 
 
   // palletplan.v1.TrussService: PlanTruss (truss bin placer + bin replay).
   registry->Add(std::make_unique<TrussService>(env), "palletplan.v1.TrussService");
+
+  // palletplan.v1.SequenceService: SequencePlan (robot loading sequence of a
+  // plan from anywhere, Pienkosz).
+  registry->Add(std::make_unique<SequenceService>(env), "palletplan.v1.SequenceService");
 
   // Other services of palletplan.v1 go here, one block each.
 
