@@ -5,6 +5,7 @@ find_package(CLI11 CONFIG REQUIRED)
 add_executable(palletbench palletbench.cc)
 target_link_libraries(palletbench PRIVATE palletplan::pipeline palletplan::convert
   palletplan::sequence CLI11::CLI11 absl::str_format)
+target_link_libraries(palletbench PRIVATE palletplan_truss_run)  # truss jobs
 
 add_executable(replay_bench replay_bench.cc)
 target_link_libraries(replay_bench PRIVATE palletplan::physics nlohmann_json::nlohmann_json)

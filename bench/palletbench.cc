@@ -5,6 +5,9 @@
 //   contacts, seconds, peak RSS, then verdict, replay seconds, checker errors,
 //   best k, robot-packable.
 // Each order runs in a child process so that its peak RSS is its own.
+// Truss jobs (files with `parts` and `bins`, FORMATS.md) among the inputs go
+// through the truss placer and the bin replay instead (bench/truss_run.h):
+// DIR/<name>.plan.json is the truss plan, the line goes to DIR/truss_summary.csv.
 //
 //   palletbench ORDER.json... --out DIR [planner options]
 #include <sys/resource.h>
@@ -21,9 +24,11 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
+#include "bench/truss_run.h"
 #include "planner/order.h"
 #include "planner/plan_checker.h"
 #include "planner/sequence/loading_sequence.h"
+#include "planner/truss/truss_json.h"
 #include "server/pipeline.h"
 #include "server/plan_files.h"
 
@@ -135,7 +140,28 @@ int main(int argc, char** argv) {
   csv << header << "\n";
   std::cout << header << std::endl;
   int failures = 0;
+  std::ofstream truss_csv;  // opened at the first truss job
   for (const std::string& f : files) {
+    if (bench::IsTrussJobFile(f)) {
+      if (!truss_csv.is_open()) {
+        truss_csv.open(std::filesystem::path(out_dir) / "truss_summary.csv");
+        truss_csv << bench::TrussCsvHeader() << "\n";
+      }
+      absl::StatusOr<bench::TrussRun> run = bench::RunTrussJobFile(f, options.verify);
+      std::string line;
+      if (!run.ok()) {
+        ++failures;
+        line = std::filesystem::path(f).stem().string() + ",ERROR," + run.status().ToString();
+      } else {
+        line = bench::TrussCsvLine(*run);
+        std::ofstream(std::filesystem::path(out_dir) / (run->name + ".plan.json"))
+            << truss::TrussPlanToJson(run->job, run->plan) << "\n";
+      }
+      truss_csv << line << "\n";
+      truss_csv.flush();
+      std::cout << line << std::endl;
+      continue;
+    }
     const std::string line = RunInChild(f, out_dir, options);
     if (line.find(",ERROR,") != std::string::npos) ++failures;
     csv << line << "\n";

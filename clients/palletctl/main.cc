@@ -3,6 +3,7 @@
 //   palletctl plan ORDER.json -o PLAN.json     plan a pallet (exit 0 = stable)
 //   palletctl verify PLAN.json --order ORDER.json
 //   palletctl health
+//   palletctl truss JOB.json -o PLAN.json       sort truss parts into bins (exit 0 = stable)
 //
 // Command parsing lives here; each subcommand is one file <name>_command.cc
 // in this folder (compiled automatically) and one line in kCommands below.
@@ -30,6 +31,7 @@ namespace palletplan::palletctl {
   X(Plan)                     \
   X(Verify)                   \
   X(Health)                   \
+  X(Truss)                    \
   X(Submit)                   \
   X(Status)                   \
   X(Watch)                    \
