@@ -1,6 +1,7 @@
 #include "server/worker_pool.h"
 
 #include <algorithm>
+#include <exception>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -35,9 +36,9 @@ absl::StatusOr<std::future<void>> WorkerPool::Submit(std::function<void()> task,
         absl::StrCat("all ", capacity_, " plan slots busy for ", wait.count(), " ms"));
   }
   ++admitted_;
-  std::packaged_task<void()> packaged(std::move(task));
-  std::future<void> done = packaged.get_future();
-  queue_.push_back(std::move(packaged));
+  Task& queued = queue_.emplace_back();
+  queued.fn = std::move(task);
+  std::future<void> done = queued.done.get_future();
   lock.unlock();
   work_.notify_one();
   return done;
@@ -58,7 +59,7 @@ int WorkerPool::admitted() const {
 
 void WorkerPool::WorkerLoop() {
   for (;;) {
-    std::packaged_task<void()> task;
+    Task task;
     {
       std::unique_lock<std::mutex> lock(mu_);
       work_.wait(lock, [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
@@ -68,12 +69,22 @@ void WorkerPool::WorkerLoop() {
       task = std::move(queue_.front());
       queue_.pop_front();
     }
-    task();  // exceptions are stored in the future
+    std::exception_ptr error;
+    try {
+      task.fn();
+    } catch (...) {
+      error = std::current_exception();
+    }
     {
       std::lock_guard<std::mutex> lock(mu_);
       --admitted_;
     }
     room_.notify_one();
+    if (error) {
+      task.done.set_exception(error);
+    } else {
+      task.done.set_value();
+    }
   }
 }
 

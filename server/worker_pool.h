@@ -30,7 +30,9 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   // Admits `task` when fewer than `capacity` tasks are admitted, waiting up
-  // to `wait` for room. The future becomes ready when the task has run.
+  // to `wait` for room. The future becomes ready when the task has run and
+  // its slot is free again (admitted() no longer counts it); it holds what
+  // the task threw.
   // Errors: RESOURCE_EXHAUSTED when no room came within `wait`;
   // UNAVAILABLE after Close().
   absl::StatusOr<std::future<void>> Submit(std::function<void()> task,
@@ -49,7 +51,11 @@ class WorkerPool {
   mutable std::mutex mu_;
   std::condition_variable room_;  // an admitted task finished
   std::condition_variable work_;  // a task was queued, or closing
-  std::deque<std::packaged_task<void()>> queue_ ABSL_GUARDED_BY(mu_);
+  struct Task {
+    std::function<void()> fn;
+    std::promise<void> done;
+  };
+  std::deque<Task> queue_ ABSL_GUARDED_BY(mu_);
   int admitted_ ABSL_GUARDED_BY(mu_) = 0;
   bool closed_ ABSL_GUARDED_BY(mu_) = false;
   bool stopping_ ABSL_GUARDED_BY(mu_) = false;

@@ -1,0 +1,151 @@
+// The palletd binary as a process: port 0 and the "listening" line, health,
+// SIGTERM with a call running (grace period, then exit 0).
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <future>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "gtest/gtest.h"
+#include "palletplan/v1/pallet.grpc.pb.h"
+
+namespace palletplan {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// A child palletd with its stdout on a pipe.
+class Palletd {
+ public:
+  explicit Palletd(std::vector<std::string> args) {
+    int out[2];
+    if (pipe(out) != 0) return;
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(out[1], STDOUT_FILENO);
+      close(out[0]);
+      close(out[1]);
+      std::vector<char*> argv;
+      static std::string binary = PALLETD_BINARY;
+      argv.push_back(binary.data());
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(binary.c_str(), argv.data());
+      _exit(127);
+    }
+    close(out[1]);
+    stdout_ = fdopen(out[0], "r");
+  }
+  ~Palletd() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGKILL);
+      waitpid(pid_, nullptr, 0);
+    }
+    if (stdout_) fclose(stdout_);
+  }
+
+  // The first line palletd prints.
+  std::string ReadLine() {
+    char buf[512];
+    if (!stdout_ || !fgets(buf, sizeof buf, stdout_)) return "";
+    return buf;
+  }
+  void Signal(int sig) { kill(pid_, sig); }
+  // Exit status, or -1 if it did not exit within `timeout`.
+  int Wait(std::chrono::milliseconds timeout) {
+    const Clock::time_point give_up = Clock::now() + timeout;
+    while (Clock::now() < give_up) {
+      int status = 0;
+      if (waitpid(pid_, &status, WNOHANG) == pid_) {
+        reaped_ = true;
+        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  FILE* stdout_ = nullptr;
+  bool reaped_ = false;
+};
+
+v1::PlanPalletRequest SlowOrder() {
+  v1::PlanPalletRequest r;
+  r.mutable_pallet()->set_length_mm(1200);
+  r.mutable_pallet()->set_width_mm(800);
+  r.mutable_pallet()->set_max_load_height_mm(2000);
+  for (int i = 0; i < 12; ++i) {
+    v1::Item* it = r.add_items();
+    it->set_sku("S" + std::to_string(i));
+    it->set_length_mm(150 + 17 * i);
+    it->set_width_mm(100 + 11 * i);
+    it->set_height_mm(80 + 9 * i);
+    it->set_weight_kg(2 + i);
+    it->set_quantity(50);
+  }
+  r.mutable_options()->set_k_fixed(25);
+  return r;
+}
+
+TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
+  Palletd palletd({"--listen", "127.0.0.1:0", "--grace-ms", "300", "--log-level", "warn"});
+  const std::string line = palletd.ReadLine();
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(line, m, std::regex(R"(^palletd listening on 127\.0\.0\.1:(\d+)\n$)")))
+      << line;
+  const int port = std::stoi(m[1]);
+  ASSERT_GT(port, 0);
+
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string(port),
+                                     grpc::InsecureChannelCredentials());
+  auto health = grpc::health::v1::Health::NewStub(channel);
+  {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service("palletplan.v1.PalletService");
+    grpc::health::v1::HealthCheckResponse response;
+    ASSERT_TRUE(health->Check(&context, request, &response).ok());
+    EXPECT_EQ(response.status(), grpc::health::v1::HealthCheckResponse::SERVING);
+  }
+
+  // A long plan is running when SIGTERM comes: it gets the grace period,
+  // then is cancelled, and palletd exits 0.
+  auto stub = v1::PalletService::NewStub(channel);
+  grpc::ClientContext context;
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async,
+                         [&] { return stub->PlanPallet(&context, SlowOrder(), &response); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Clock::time_point sent = Clock::now();
+  palletd.Signal(SIGTERM);
+  const int code = palletd.Wait(std::chrono::seconds(10));
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - sent);
+  EXPECT_EQ(code, 0);
+  EXPECT_LT(took.count(), 300 + 1000);  // grace + stop contract, generous
+  EXPECT_FALSE(call.get().ok());
+}
+
+TEST(PalletdProcess, BadFlagsExitWithCode2AndAnUnbindableAddressWith1) {
+  {
+    Palletd palletd({"--workers", "0"});
+    EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 2);
+  }
+  {
+    Palletd palletd({"--listen", "256.1.1.1:0", "--log-level", "off"});
+    EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 1);
+  }
+}
+
+}  // namespace
+}  // namespace palletplan

@@ -1,0 +1,486 @@
+// palletd end to end, in process: a PalletServer on 127.0.0.1 port 0, called
+// through the generated client stubs.
+#include <chrono>
+#include <cmath>
+#include <future>
+#include <limits>
+#include <string>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "grpc/health/v1/health.grpc.pb.h"
+#include "grpc/reflection/v1alpha/reflection.grpc.pb.h"
+#include "grpcpp/create_channel.h"
+#include "grpcpp/security/credentials.h"
+#include "gtest/gtest.h"
+#include "palletplan/v1/pallet.grpc.pb.h"
+#include "planner/plan_checker.h"
+#include "server/convert.h"
+#include "server/plan_files.h"
+#include "server/server.h"
+#include "spdlog/spdlog.h"
+
+namespace palletplan {
+namespace {
+
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+using HealthResponse = grpc::health::v1::HealthCheckResponse;
+
+const std::string kData = std::string(PALLETPLAN_TEST_DATA) + "/server/";
+
+// A small order (NIST palDay1R1, 54 boxes), planned with k = 1 for speed.
+v1::PlanPalletRequest SmallOrder() {
+  absl::StatusOr<v1::PlanPalletRequest> r = ReadPlanRequestFile(kData + "palDay1R1.json");
+  EXPECT_TRUE(r.ok()) << r.status();
+  r->mutable_options()->set_k_fixed(1);
+  return *r;
+}
+
+// Two boxes, replay without the transport test: a quick call that proves the
+// server still plans.
+v1::PlanPalletRequest TinyOrder() {
+  v1::PlanPalletRequest r;
+  r.set_order_id("tiny");
+  r.mutable_pallet()->set_length_mm(800);
+  r.mutable_pallet()->set_width_mm(600);
+  r.mutable_pallet()->set_max_load_height_mm(1000);
+  v1::Item* it = r.add_items();
+  it->set_sku("T");
+  it->set_length_mm(400);
+  it->set_width_mm(300);
+  it->set_height_mm(200);
+  it->set_weight_kg(5);
+  it->set_quantity(2);
+  r.mutable_options()->set_k_fixed(1);
+  r.mutable_options()->mutable_replay()->set_transport_test(false);
+  return r;
+}
+
+// An order that takes far longer than a second to plan: 600 boxes of 12
+// types, full-width beam.
+v1::PlanPalletRequest SlowOrder() {
+  v1::PlanPalletRequest r;
+  r.set_order_id("slow");
+  r.mutable_pallet()->set_length_mm(1200);
+  r.mutable_pallet()->set_width_mm(800);
+  r.mutable_pallet()->set_max_load_height_mm(2000);
+  for (int i = 0; i < 12; ++i) {
+    v1::Item* it = r.add_items();
+    it->set_sku("S" + std::to_string(i));
+    it->set_length_mm(150 + 17 * i);
+    it->set_width_mm(100 + 11 * i);
+    it->set_height_mm(80 + 9 * i);
+    it->set_weight_kg(2 + i);
+    it->set_quantity(50);
+  }
+  r.mutable_options()->set_k_fixed(25);
+  return r;
+}
+
+class PalletdTest : public ::testing::Test {
+ protected:
+  static ServerOptions Options() {
+    ServerOptions o;
+    o.listen = "127.0.0.1:0";
+    o.workers = 2;
+    o.queue_wait_ms = 100;
+    o.max_boxes = 1000;
+    o.max_message_bytes = 1 << 20;
+    return o;
+  }
+
+  void SetUp() override { StartServer(Options()); }
+
+  void StartServer(const ServerOptions& options) {
+    spdlog::set_level(spdlog::level::warn);
+    server_.reset();
+    absl::StatusOr<std::unique_ptr<PalletServer>> s = PalletServer::Start(options);
+    ASSERT_TRUE(s.ok()) << s.status();
+    server_ = std::move(*s);
+    ASSERT_GT(server_->port(), 0);
+    channel_ = grpc::CreateChannel(server_->address(), grpc::InsecureChannelCredentials());
+    stub_ = v1::PalletService::NewStub(channel_);
+    health_ = grpc::health::v1::Health::NewStub(channel_);
+  }
+
+  grpc::Status Plan(const v1::PlanPalletRequest& request, v1::PlanPalletResponse* response,
+                    std::chrono::milliseconds deadline = std::chrono::seconds(60)) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + deadline);
+    return stub_->PlanPallet(&context, request, response);
+  }
+
+  HealthResponse::ServingStatus Health(const std::string& service,
+                                       grpc::StatusCode* code = nullptr) {
+    grpc::ClientContext context;
+    context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    grpc::health::v1::HealthCheckRequest request;
+    request.set_service(service);
+    HealthResponse response;
+    const grpc::Status status = health_->Check(&context, request, &response);
+    if (code) *code = status.error_code();
+    return status.ok() ? response.status() : HealthResponse::UNKNOWN;
+  }
+
+  // Waits until no plan is admitted; returns when that happened.
+  Clock::time_point WaitIdle(std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    const Clock::time_point give_up = Clock::now() + timeout;
+    while (server_->plans_in_flight() > 0 && Clock::now() < give_up) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return Clock::now();
+  }
+
+  std::unique_ptr<PalletServer> server_;
+  std::shared_ptr<grpc::Channel> channel_;
+  std::unique_ptr<v1::PalletService::Stub> stub_;
+  std::unique_ptr<grpc::health::v1::Health::Stub> health_;
+};
+
+TEST_F(PalletdTest, ValidOrderGetsAStablePlanThatPassesTheChecker) {
+  const v1::PlanPalletRequest request = SmallOrder();
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const v1::Plan& plan = response.plan();
+  EXPECT_EQ(plan.order_id(), "palDay1R1");
+  EXPECT_EQ(plan.verification().verdict(), v1::STABLE) << plan.verification().reason();
+  EXPECT_EQ(plan.metrics().boxes_ordered(), 54);
+  EXPECT_GT(plan.metrics().boxes_stacked(), 0);
+  EXPECT_EQ(plan.placements_size(), plan.metrics().boxes_stacked());
+  int unplaced = 0;
+  for (const v1::Unplaced& u : plan.unplaced()) unplaced += u.quantity();
+  EXPECT_EQ(plan.placements_size() + unplaced, 54);
+  EXPECT_EQ(plan.verification().boxes_size(), plan.placements_size());
+  EXPECT_EQ(plan.verification().transport_size(), 4);
+  std::printf("[ measure  ] planning %.3f s, replay (with transport test) %.3f s\n",
+              plan.metrics().runtime_s(), plan.verification().wall_s());
+
+  // The independent checker on the plan as the client received it.
+  absl::StatusOr<Order> order = BuildOrder(FromProto(request));
+  ASSERT_TRUE(order.ok());
+  absl::StatusOr<palletplan::Plan> domain = FromProto(plan, *order);
+  ASSERT_TRUE(domain.ok()) << domain.status();
+  EXPECT_THAT(CheckPlan(*order, *domain), ::testing::IsEmpty());
+}
+
+TEST_F(PalletdTest, VerifyPlanReplaysAPlanFromAnywhere) {
+  v1::PlanPalletRequest order = SmallOrder();
+  order.mutable_options()->mutable_replay()->set_transport_test(false);
+  v1::PlanPalletResponse planned;
+  ASSERT_TRUE(Plan(order, &planned).ok());
+
+  v1::VerifyPlanRequest request;
+  *request.mutable_order() = order;
+  // Only pallet and placements are needed; drop what the planner added.
+  for (const v1::Placement& p : planned.plan().placements()) {
+    v1::Placement* q = request.mutable_plan()->add_placements();
+    q->set_seq(p.seq());
+    q->set_sku(p.sku());
+    q->set_x_mm(p.x_mm());
+    q->set_y_mm(p.y_mm());
+    q->set_z_mm(p.z_mm());
+    q->set_size_x_mm(p.size_x_mm());
+    q->set_size_y_mm(p.size_y_mm());
+    q->set_size_z_mm(p.size_z_mm());
+  }
+  request.mutable_replay()->set_transport_test(false);
+  grpc::ClientContext context;
+  v1::VerifyPlanResponse response;
+  const grpc::Status status = stub_->VerifyPlan(&context, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.verification().verdict(), v1::STABLE);
+  EXPECT_EQ(response.verification().boxes_size(), planned.plan().placements_size());
+}
+
+TEST_F(PalletdTest, VerifyPlanFindsAnOverhangingBoxUnstable) {
+  // A 400 mm box standing 300 mm over the edge of a 400 mm box below it: its
+  // centre of mass is 100 mm past the support edge, statics says it tips.
+  v1::VerifyPlanRequest request;
+  v1::PlanPalletRequest* order = request.mutable_order();
+  order->mutable_pallet()->set_length_mm(1200);
+  order->mutable_pallet()->set_width_mm(800);
+  order->mutable_pallet()->set_max_load_height_mm(1500);
+  v1::Item* it = order->add_items();
+  it->set_sku("A");
+  it->set_length_mm(400);
+  it->set_width_mm(300);
+  it->set_height_mm(250);
+  it->set_weight_kg(8);
+  it->set_quantity(2);
+  auto add = [&](int seq, double x, double z) {
+    v1::Placement* p = request.mutable_plan()->add_placements();
+    p->set_seq(seq);
+    p->set_sku("A");
+    p->set_x_mm(x);
+    p->set_z_mm(z);
+    p->set_size_x_mm(400);
+    p->set_size_y_mm(300);
+    p->set_size_z_mm(250);
+  };
+  add(1, 0, 0);
+  add(2, 300, 250);
+  request.mutable_replay()->set_transport_test(false);
+  grpc::ClientContext context;
+  v1::VerifyPlanResponse response;
+  const grpc::Status status = stub_->VerifyPlan(&context, request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.verification().verdict(), v1::UNSTABLE);
+}
+
+TEST_F(PalletdTest, VerifyPlanNamesBadFields) {
+  v1::VerifyPlanRequest request;
+  *request.mutable_order() = SmallOrder();
+  v1::Placement* p = request.mutable_plan()->add_placements();
+  p->set_sku("no-such-sku");
+  p->set_size_x_mm(132);
+  p->set_size_y_mm(44);
+  p->set_size_z_mm(41);
+  {
+    grpc::ClientContext context;
+    v1::VerifyPlanResponse response;
+    const grpc::Status status = stub_->VerifyPlan(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(status.error_message(), HasSubstr("plan.placements[0].sku"));
+  }
+  request.mutable_order()->mutable_items(0)->set_weight_kg(-1);
+  {
+    grpc::ClientContext context;
+    v1::VerifyPlanResponse response;
+    const grpc::Status status = stub_->VerifyPlan(&context, request, &response);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(status.error_message(), HasSubstr("order.items[0].weight_kg"));
+  }
+}
+
+// ---- Malformed orders: each gets the right code naming the field, and the
+// server stays healthy.
+
+struct BadOrder {
+  const char* name;
+  void (*mutate)(v1::PlanPalletRequest*);
+  grpc::StatusCode code;
+  const char* field;  // must appear in the message
+};
+
+class MalformedOrderTest : public PalletdTest,
+                           public ::testing::WithParamInterface<BadOrder> {};
+
+TEST_P(MalformedOrderTest, IsRejectedNamingTheFieldAndServerStaysHealthy) {
+  v1::PlanPalletRequest request = SmallOrder();
+  GetParam().mutate(&request);
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(request, &response);
+  EXPECT_EQ(status.error_code(), GetParam().code) << status.error_message();
+  EXPECT_THAT(status.error_message(), HasSubstr(GetParam().field));
+  EXPECT_FALSE(response.has_plan());
+
+  EXPECT_EQ(Health(""), HealthResponse::SERVING);
+  v1::PlanPalletResponse good;
+  EXPECT_TRUE(Plan(TinyOrder(), &good).ok());
+  EXPECT_EQ(good.plan().metrics().boxes_stacked(), 2);
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+INSTANTIATE_TEST_SUITE_P(
+    Palletd, MalformedOrderTest,
+    ::testing::Values(
+        BadOrder{"NegativeLength",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_length_mm(-5); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[1].length_mm: must be > 0, got -5"},
+        BadOrder{"ZeroWidth", [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_width_mm(0); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].width_mm"},
+        BadOrder{"NaNHeight",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_height_mm(kNaN); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].height_mm"},
+        BadOrder{"NaNWeight",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_weight_kg(kNaN); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].weight_kg"},
+        BadOrder{"HugeLength",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_length_mm(1e12); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].length_mm"},
+        BadOrder{"InfinitePallet",
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_pallet()->set_width_mm(std::numeric_limits<double>::infinity());
+                 },
+                 grpc::StatusCode::INVALID_ARGUMENT, "pallet.width_mm"},
+        BadOrder{"ZeroPalletHeight",
+                 [](v1::PlanPalletRequest* r) { r->mutable_pallet()->set_max_load_height_mm(0); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "pallet.max_load_height_mm"},
+        BadOrder{"EmptyItems", [](v1::PlanPalletRequest* r) { r->clear_items(); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items"},
+        BadOrder{"ZeroQuantity",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_quantity(0); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].quantity"},
+        BadOrder{"NegativeQuantity",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_quantity(-3); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[1].quantity"},
+        BadOrder{"UnknownEnum",
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_items(0)->add_allowed_up(static_cast<v1::Side>(42));
+                 },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].allowed_up[1]"},
+        BadOrder{"UnspecifiedEnum",
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_items(1)->clear_allowed_up();
+                   r->mutable_items(1)->add_allowed_up(v1::SIDE_UNSPECIFIED);
+                 },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[1].allowed_up[0]"},
+        BadOrder{"BoxLargerThanPallet",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_length_mm(5000); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[1]: case 5000 x"},
+        BadOrder{"DuplicateSku",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_sku("3"); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[1].sku"},
+        BadOrder{"EmptySku", [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_sku(""); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "items[0].sku"},
+        BadOrder{"LongOrderId",
+                 [](v1::PlanPalletRequest* r) { r->set_order_id(std::string(300, 'x')); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "order_id"},
+        BadOrder{"OverTheBoxLimit",
+                 [](v1::PlanPalletRequest* r) { r->mutable_items(0)->set_quantity(5000); },
+                 grpc::StatusCode::RESOURCE_EXHAUSTED, "items"},
+        BadOrder{"OverTheMessageSize",
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_items(0)->set_sku(std::string(2 << 20, 'x'));
+                 },
+                 grpc::StatusCode::RESOURCE_EXHAUSTED, ""},
+        BadOrder{"NaNOption",
+                 [](v1::PlanPalletRequest* r) { r->mutable_options()->set_w_volume(kNaN); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "options.w_volume"},
+        BadOrder{"UnknownRobotModel",
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_options()->set_robot_model(static_cast<v1::RobotModel>(77));
+                 },
+                 grpc::StatusCode::INVALID_ARGUMENT, "options.robot_model"}),
+    [](const ::testing::TestParamInfo<BadOrder>& info) { return info.param.name; });
+
+// ---- Deadlines, cancellation, admission.
+
+TEST_F(PalletdTest, DeadlineShorterThanThePlanIsHonouredWithin200ms) {
+  const auto budget = std::chrono::milliseconds(300);
+  const Clock::time_point start = Clock::now();
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(SlowOrder(), &response, budget);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The client gives up at its deadline by itself; the contract is about the
+  // server: its planner must have stopped and freed the worker within 200 ms.
+  const Clock::time_point idle = WaitIdle();
+  const auto late =
+      std::chrono::duration_cast<std::chrono::milliseconds>(idle - (start + budget));
+  std::printf("[ measure  ] server idle %lld ms after the deadline\n",
+              static_cast<long long>(late.count()));
+  EXPECT_LT(late.count(), 200);
+  EXPECT_EQ(Health(""), HealthResponse::SERVING);
+}
+
+TEST_F(PalletdTest, CancelStopsThePlanWithin200ms) {
+  grpc::ClientContext context;
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async, [&] {
+    return stub_->PlanPallet(&context, SlowOrder(), &response);
+  });
+  // Wait until the plan runs, then cancel.
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
+  while (server_->plans_in_flight() == 0 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(server_->plans_in_flight(), 1);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const Clock::time_point cancelled = Clock::now();
+  context.TryCancel();
+  EXPECT_EQ(call.get().error_code(), grpc::StatusCode::CANCELLED);
+  const Clock::time_point idle = WaitIdle();
+  const auto late = std::chrono::duration_cast<std::chrono::milliseconds>(idle - cancelled);
+  std::printf("[ measure  ] server idle %lld ms after the cancel\n",
+              static_cast<long long>(late.count()));
+  EXPECT_LT(late.count(), 200);
+}
+
+TEST_F(PalletdTest, TimeLimitReturnsTheBestPlanSoFarMarkedStopped) {
+  v1::PlanPalletRequest request = SlowOrder();
+  request.mutable_options()->set_time_limit_s(0.3);
+  const Clock::time_point start = Clock::now();
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(request, &response);
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  EXPECT_EQ(response.plan().metrics().stopped(), v1::STOP_DEADLINE);
+  EXPECT_LT(took.count(), 300 + 1000);  // stop contract 100 ms, generous for 2 busy cores
+  // A stopped plan is never reported as stable without a replay.
+  EXPECT_NE(response.plan().verification().verdict(), v1::STABLE);
+}
+
+TEST_F(PalletdTest, OverTheConcurrencyBoundACallGetsResourceExhausted) {
+  ServerOptions o = Options();
+  o.workers = 1;
+  o.max_concurrent_plans = 1;
+  o.queue_wait_ms = 50;
+  StartServer(o);
+  grpc::ClientContext context;
+  v1::PlanPalletResponse slow_response;
+  auto slow = std::async(std::launch::async, [&] {
+    return stub_->PlanPallet(&context, SlowOrder(), &slow_response);
+  });
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
+  while (server_->plans_in_flight() == 0 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(TinyOrder(), &response);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("plan slots busy"));
+  context.TryCancel();
+  slow.get();
+  WaitIdle();
+  EXPECT_TRUE(Plan(TinyOrder(), &response).ok());
+}
+
+// ---- Health and reflection.
+
+TEST_F(PalletdTest, HealthServesTheServerAndThePalletService) {
+  EXPECT_EQ(Health(""), HealthResponse::SERVING);
+  EXPECT_EQ(Health("palletplan.v1.PalletService"), HealthResponse::SERVING);
+  grpc::StatusCode code = grpc::StatusCode::OK;
+  Health("no.such.Service", &code);
+  EXPECT_EQ(code, grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(PalletdTest, ReflectionListsThePalletService) {
+  auto stub = grpc::reflection::v1alpha::ServerReflection::NewStub(channel_);
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+  auto stream = stub->ServerReflectionInfo(&context);
+  grpc::reflection::v1alpha::ServerReflectionRequest request;
+  request.set_list_services("");
+  ASSERT_TRUE(stream->Write(request));
+  grpc::reflection::v1alpha::ServerReflectionResponse response;
+  ASSERT_TRUE(stream->Read(&response));
+  stream->WritesDone();
+  std::vector<std::string> names;
+  for (const auto& s : response.list_services_response().service()) names.push_back(s.name());
+  EXPECT_THAT(names, ::testing::Contains("palletplan.v1.PalletService"));
+  EXPECT_THAT(names, ::testing::Contains("grpc.health.v1.Health"));
+  EXPECT_TRUE(stream->Finish().ok());
+}
+
+TEST_F(PalletdTest, ShutdownLetsARunningCallEndWithinTheGracePeriod) {
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async, [&] { return Plan(SlowOrder(), &response); });
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
+  while (server_->plans_in_flight() == 0 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  const Clock::time_point start = Clock::now();
+  server_->Shutdown(std::chrono::milliseconds(200));
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - start);
+  const grpc::Status status = call.get();
+  EXPECT_FALSE(status.ok());  // cancelled at the end of the grace period
+  EXPECT_LT(took.count(), 200 + 500);
+  EXPECT_EQ(server_->plans_in_flight(), 0);
+}
+
+}  // namespace
+}  // namespace palletplan
