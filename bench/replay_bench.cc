@@ -2,13 +2,14 @@
 // separately the transport test) on generated stable pallets, or on plan
 // files.
 //
-//   replay_bench [--reps N] [--transport] [--full] [--only NAME]
+//   replay_bench [--reps N] [--transport] [--full] [--depth D] [--only NAME]
 //       generated pallets: column grids and interlocked (brick) stacks of
 //       50 and 600 boxes
 //   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]
 //       plan files in the FORMATS.md shape; masses from the order's items
 //       (by sku), or from a placement's "weight_kg" when it has one.
 //
+// --depth D sets ReplayParams::settle_support_depth (-1 = all the way down).
 // --full turns off freezing of settled boxes (every placed box simulated every
 // step) to compare. Prints one line per case: boxes, verdict, steps, simulated
 // seconds, median wall seconds over the repetitions, first mover.
@@ -130,8 +131,8 @@ void Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   }
   std::sort(walls.begin(), walls.end());
   std::sort(cpus.begin(), cpus.end());
-  std::printf("%-24s boxes %4zu  %-8s steps %6d  sim %6.2f s  wall med %7.4f s min %7.4f s  cpu med %7.4f s",
-              name.c_str(), plan.placements.size(), physics::VerdictName(last.verdict), last.steps,
+  std::printf("%-24s boxes %4zu  %-8s steps %6d (build %6d)  sim %6.2f s  wall med %7.4f s min %7.4f s  cpu med %7.4f s",
+              name.c_str(), plan.placements.size(), physics::VerdictName(last.verdict), last.steps, last.build_steps,
               last.simulated_s, walls[walls.size() / 2], walls.front(), cpus[cpus.size() / 2]);
   if (last.first_moved_index >= 0) std::printf("  first mover %d", last.first_moved_index);
   for (const auto& t : last.transport) std::printf("  %s %.2fg", t.direction.c_str(), t.held_g);
@@ -156,10 +157,12 @@ int main(int argc, char** argv) {
       params.transport_test = true;
     } else if (a == "--only" && i + 1 < argc) {
       only = argv[++i];
+    } else if (a == "--depth" && i + 1 < argc) {
+      params.settle_support_depth = std::atoi(argv[++i]);
     } else if (a == "--full") {
       params.freeze_settled = false;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--only NAME] [PLAN.json ORDER.json]...\n");
+      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--depth D] [--only NAME] [PLAN.json ORDER.json]...\n");
       return 0;
     } else {
       files.push_back(a);
@@ -177,6 +180,9 @@ int main(int argc, char** argv) {
     if (want("columns-50")) Run("columns-50", GridPallet(50, 300, 200, 200, 4, 4, false, 10000), params, reps);
     if (want("brick-50")) Run("brick-50", GridPallet(50, 300, 200, 200, 4, 4, true, 10000), params, reps);
     // 600 boxes: 150 x 100 x 100 mm, 8 x 8 per layer, 2 kg.
+    // Slender columns (10 boxes of 150 x 100 x 100 mm, 1 m high, 2 kg each),
+    // 2 x 2 of them side by side: a hard case for Bullet's stacking.
+    if (want("slender-40")) Run("slender-40", GridPallet(40, 150, 100, 100, 2, 2, false, 2000), params, reps);
     if (want("columns-600")) Run("columns-600", GridPallet(600, 150, 100, 100, 8, 8, false, 2000), params, reps);
     if (want("brick-600")) Run("brick-600", GridPallet(600, 150, 100, 100, 8, 8, true, 2000), params, reps);
   }

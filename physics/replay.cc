@@ -176,7 +176,6 @@ class World {
 
   // One fixed step (maxSubSteps = 0: the step is taken as given).
   void Step() { world_->stepSimulation(time_step_, 0, time_step_); }
-  int NumManifolds() const { return dispatcher_->getNumManifolds(); }
 
  private:
   struct Entry {
@@ -613,21 +612,23 @@ double AutoTimeStep(const Scene& scene, const ReplayParams& p) {
   return (hi - lo) > kTallLoadMm ? 1.0 / 480 : 1.0 / 240;
 }
 
-// Adds to `closure` (marked in `in_closure`) body i and, transitively, all
-// bodies that carry it.
-void SupportClosure(int i, const std::vector<std::vector<int>>& supporters,
+// Marks in `in_closure` body i and the bodies that carry it, down to `depth`
+// levels (depth < 0: all the way to the deck).
+void SupportClosure(int i, const std::vector<std::vector<int>>& supporters, int depth,
                     std::vector<char>* in_closure) {
-  std::vector<int> todo = {i};
+  std::vector<int> level = {i}, next;
   (*in_closure)[i] = 1;
-  while (!todo.empty()) {
-    const int k = todo.back();
-    todo.pop_back();
-    for (int j : supporters[k]) {
-      if (!(*in_closure)[j]) {
-        (*in_closure)[j] = 1;
-        todo.push_back(j);
+  for (int d = 0; (depth < 0 || d < depth) && !level.empty(); ++d) {
+    next.clear();
+    for (int k : level) {
+      for (int j : supporters[k]) {
+        if (!(*in_closure)[j]) {
+          (*in_closure)[j] = 1;
+          next.push_back(j);
+        }
       }
     }
+    level.swap(next);
   }
 }
 
@@ -724,7 +725,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& p, Stop
   for (int k = 0; k < n && !stopped && !blown_up; ++k) {
     if (p.freeze_settled) {
       std::fill(keep.begin(), keep.end(), 0);
-      SupportClosure(k, supporters, &keep);
+      SupportClosure(k, supporters, p.settle_support_depth, &keep);
       for (int i = 0; i < k; ++i) sim.SetFrozen(i, !(keep[i] || sim.moving(i)));
     }
     sim.Add(k);
@@ -733,6 +734,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& p, Stop
     note_mover(o, "settling after " + in.Name(k) + " was placed");
     if (report.first_moved_index >= 0) break;
   }
+  report.build_steps = sim.steps();
   // Final settle of what was built, everything dynamic.
   if (!stopped && !blown_up && !(p.stop_at_first_move && report.first_moved_index >= 0)) {
     for (int i = 0; i < n; ++i) sim.SetFrozen(i, false);
@@ -812,6 +814,7 @@ absl::Status ValidateParams(const ReplayParams& p) {
   check("rest_linear_mm_s", p.rest_linear_mm_s, 0, 1e6, true);
   check("rest_angular_deg_s", p.rest_angular_deg_s, 0, 1e6, true);
   check("rest_steps", p.rest_steps, 1, 100000, false);
+  check("settle_support_depth", p.settle_support_depth, -1, 1000000, false);
   check("max_displacement_mm", p.max_displacement_mm, 0, 1e6, true);
   check("max_rotation_deg", p.max_rotation_deg, 0, 180, true);
   check("runaway_speed_m_s", p.runaway_speed_m_s, 0, 1e6, true);

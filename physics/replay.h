@@ -39,11 +39,15 @@ struct ReplayParams {
   double rest_angular_deg_s = 0.5;
   int rest_steps = 6;
   // Build speed-up: while box k settles, only box k, the boxes that carry it
-  // (transitively, down to the deck, from the planned geometry) and boxes not
-  // yet at rest are simulated; the other, settled boxes are frozen in place
+  // (from the planned geometry, settle_support_depth levels down) and boxes
+  // not yet at rest are simulated; the other, settled boxes are frozen in place
   // as static bodies. Everything is dynamic again for the final settle and the
   // transport test. false = every box placed so far is simulated every step.
   bool freeze_settled = true;
+  // How many levels of carrying boxes are simulated with box k (1 = the boxes
+  // it stands on, 2 = also theirs, ...; -1 = all the way down to the deck).
+  // Deeper boxes stay frozen while k settles; the final settle moves them all.
+  int settle_support_depth = 1;
   // After the first box moved past a threshold the build stops (no further
   // boxes are added) and the boxes placed so far run the final settle, so the
   // report shows what fell. true = end at once, at the first mover.
@@ -110,6 +114,7 @@ struct StabilityReport {
   double max_rotation_deg = 0;
   double simulated_s = 0;  // build + final settle (transport not included)
   int steps = 0;           // simulation steps of build + final settle
+  int build_steps = 0;     // of which the build (before the final settle)
   double time_step_s = 0;  // step used
   double transport_simulated_s = 0;  // all directions together
   double wall_s = 0;       // whole call, transport included
