@@ -31,6 +31,7 @@ namespace palletplan::palletctl {
   X(Plan)                     \
   X(Verify)                   \
   X(Health)                   \
+  X(Sequence)                 \
   X(Truss)                    \
   X(Submit)                   \
   X(Status)                   \

@@ -1,0 +1,127 @@
+// palletctl sequence PLAN.json --robot MODEL [-o OUT.json]: sends a plan from
+// any planner (only placements are needed) to SequencePlan and prints whether
+// a robot of MODEL can build it, in which order and from which side, or the
+// boxes that block one another.
+// Exit: 0 robot-packable, 4 not robot-packable, 3 invalid plan, 5 unreachable
+// / deadline, 6 busy, 1 other.
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <string>
+
+#include "clients/palletctl/common.h"
+#include "palletplan/v1/sequence.grpc.pb.h"
+#include "server/plan_files.h"
+
+namespace palletplan::palletctl {
+namespace {
+
+namespace v1 = palletplan::v1;
+
+constexpr double kDefaultDeadlineS = 60;
+
+struct SequenceArgs {
+  std::string plan_path;
+  std::string out_path;
+  std::string robot = "ONE_SIDED";
+};
+
+// "one-sided", "ONE_SIDED", "ROBOT_ONE_SIDED" -> ROBOT_ONE_SIDED.
+bool ParseRobot(std::string name, v1::RobotModel* model) {
+  for (char& c : name) c = c == '-' ? '_' : static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  if (name.rfind("ROBOT_", 0) != 0) name = "ROBOT_" + name;
+  return name != "ROBOT_MODEL_UNSPECIFIED" && v1::RobotModel_Parse(name, model);
+}
+
+int RunSequence(const GlobalOptions& global, const SequenceArgs& args) {
+  v1::SequencePlanRequest request;
+  v1::RobotModel robot;
+  if (!ParseRobot(args.robot, &robot)) {
+    return ReportLocalError(global, "bad --robot",
+                            absl::InvalidArgumentError("must be ONE_SIDED, MULTI_SIDED or "
+                                                       "TOP_FRONT, got \"" + args.robot + "\""),
+                            kUsage);
+  }
+  request.set_robot_model(robot);
+  if (absl::Status read = ReadJsonFile(args.plan_path, request.mutable_plan()); !read.ok()) {
+    return ReportLocalError(global, "cannot read plan", read, kInvalidInput);
+  }
+
+  auto stub = v1::SequenceService::NewStub(MakeChannel(global));
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
+  v1::SequencePlanResponse response;
+  const auto start = std::chrono::steady_clock::now();
+  const grpc::Status status = stub->SequencePlan(&context, request, &response);
+  const double call_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!status.ok()) return ReportRpcError(global, "SequencePlan", status);
+
+  if (!args.out_path.empty()) {
+    if (absl::Status written = WriteJsonFile(args.out_path, response.plan()); !written.ok()) {
+      return ReportLocalError(global, "cannot write plan", written, kError);
+    }
+  }
+  const v1::Plan& plan = response.plan();
+  const ExitCode code = response.robot_packable() ? kOk : kNotStable;
+  std::map<std::string, int> sides;
+  for (const v1::Placement& p : plan.placements()) ++sides[v1::ApproachSide_Name(p.approach())];
+  if (global.json) {
+    nlohmann::json out;
+    out["plan_file"] = args.plan_path;
+    out["robot_model"] = v1::RobotModel_Name(robot);
+    out["robot_packable"] = response.robot_packable();
+    out["boxes"] = plan.placements_size();
+    if (response.robot_packable()) {
+      out["approach_counts"] = sides;
+    } else {
+      out["blocked_seq"] = std::vector<int>(response.blocked_seq().begin(), response.blocked_seq().end());
+      nlohmann::json cycles = nlohmann::json::array();
+      for (const v1::BlockingCycle& c : response.cycles()) {
+        cycles.push_back({{"approach", v1::ApproachSide_Name(c.approach())},
+                          {"seq", std::vector<int>(c.seq().begin(), c.seq().end())}});
+      }
+      out["cycles"] = cycles;
+      out["note"] = plan.sequence_note();
+    }
+    out["call_s"] = call_s;
+    out["exit_code"] = static_cast<int>(code);
+    PrintJson(out);
+  } else if (response.robot_packable()) {
+    std::cout << args.plan_path << ": robot-packable for " << v1::RobotModel_Name(robot) << ", "
+              << plan.placements_size() << " boxes in loading order (seq 1.." << plan.placements_size()
+              << ")\n  approach:";
+    for (const auto& [side, count] : sides) std::cout << " " << side << " " << count;
+    std::cout << "\n  call " << call_s << " s" << (args.out_path.empty() ? "" : ", written to ")
+              << args.out_path << "\n";
+  } else {
+    std::cout << args.plan_path << ": NOT robot-packable for " << v1::RobotModel_Name(robot) << " ("
+              << response.blocked_seq_size() << " of " << plan.placements_size()
+              << " boxes block one another)\n  " << plan.sequence_note() << "\n";
+  }
+  return code;
+}
+
+}  // namespace
+
+Command RegisterSequenceCommand(CLI::App& root, const GlobalOptions& global) {
+  auto args = std::make_shared<SequenceArgs>();
+  CLI::App* sub = root.add_subcommand(
+      "sequence",
+      "Find a robot loading order for PLAN.json (from any planner; placements are enough): "
+      "the order and approach side per box, or the boxes that block one another. Exit 0 "
+      "when robot-packable, 4 when not.");
+  sub->add_option("plan", args->plan_path, "plan file (JSON)")->required();
+  sub->add_option("--robot", args->robot,
+                  "robot model: ONE_SIDED (top, front, right free), MULTI_SIDED (any side), "
+                  "TOP_FRONT (top and front, may insert between boxes)")
+      ->capture_default_str();
+  sub->add_option("-o,--output", args->out_path,
+                  "write the plan in loading order (seq, approach) to this file");
+  return {sub, [&global, args] { return RunSequence(global, *args); }};
+}
+
+}  // namespace palletplan::palletctl
