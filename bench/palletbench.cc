@@ -146,6 +146,7 @@ int main(int argc, char** argv) {
       if (!truss_csv.is_open()) {
         truss_csv.open(std::filesystem::path(out_dir) / "truss_summary.csv");
         truss_csv << bench::TrussCsvHeader() << "\n";
+        std::cout << bench::TrussCsvHeader() << std::endl;
       }
       absl::StatusOr<bench::TrussRun> run = bench::RunTrussJobFile(f, options.verify);
       std::string line;
