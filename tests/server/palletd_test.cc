@@ -466,6 +466,32 @@ TEST_F(PalletdTest, ReflectionListsThePalletService) {
   EXPECT_TRUE(stream->Finish().ok());
 }
 
+TEST_F(PalletdTest, HealthWatchSeesNotServingWhenShutdownBegins) {
+  grpc::ClientContext watch_context;
+  grpc::health::v1::HealthCheckRequest request;
+  request.set_service("palletplan.v1.PalletService");
+  auto watch = health_->Watch(&watch_context, request);
+  HealthResponse update;
+  ASSERT_TRUE(watch->Read(&update));
+  EXPECT_EQ(update.status(), HealthResponse::SERVING);
+
+  // A running call holds the server in its grace period while we watch.
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async, [&] { return Plan(SlowOrder(), &response); });
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
+  while (server_->plans_in_flight() == 0 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  auto shutdown = std::async(std::launch::async,
+                             [&] { server_->Shutdown(std::chrono::milliseconds(300)); });
+  ASSERT_TRUE(watch->Read(&update));
+  EXPECT_EQ(update.status(), HealthResponse::NOT_SERVING);
+  watch_context.TryCancel();
+  watch->Finish();
+  shutdown.get();
+  call.get();
+}
+
 TEST_F(PalletdTest, ShutdownLetsARunningCallEndWithinTheGracePeriod) {
   v1::PlanPalletResponse response;
   auto call = std::async(std::launch::async, [&] { return Plan(SlowOrder(), &response); });
