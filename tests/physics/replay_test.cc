@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <ostream>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -50,6 +51,8 @@ struct OverhangCase {
   double kg;
   int side;  // -1: centre inside the edge, +1: outside
 };
+
+void PrintTo(const OverhangCase& c, std::ostream* os) { *os << c.name; }
 
 class OverhangTest : public testing::TestWithParam<std::tuple<OverhangCase, bool>> {};
 
@@ -165,6 +168,8 @@ struct TipCase {
   int64_t sx, sy, sz;             // each box, mm
   double expect_x, expect_y;      // (w/2)/h along x and along y
 };
+
+void PrintTo(const TipCase& c, std::ostream* os) { *os << c.name; }
 
 class TippingTest : public testing::TestWithParam<TipCase> {};
 

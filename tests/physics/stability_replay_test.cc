@@ -6,6 +6,7 @@
 // line fails the suite, so a plan cannot be added and forgotten.
 #include <filesystem>
 #include <fstream>
+#include <ostream>
 #include <set>
 #include <sstream>
 #include <string>
@@ -24,6 +25,10 @@ const std::string kPlanDir = std::string(PALLETPLAN_TEST_DATA) + "/plans";
 struct StoredPlan {
   std::string plan_file, order_file, expected;
 };
+
+void PrintTo(const StoredPlan& p, std::ostream* os) {
+  *os << p.plan_file << " (" << p.order_file << ") -> " << p.expected;
+}
 
 std::vector<StoredPlan> ReadManifest() {
   std::vector<StoredPlan> out;
