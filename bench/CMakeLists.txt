@@ -33,3 +33,9 @@ target_link_libraries(palletplan_truss_run PUBLIC palletplan::truss palletplan::
   PRIVATE absl::str_format)
 add_executable(truss_bench truss_bench.cc)
 target_link_libraries(truss_bench PRIVATE palletplan_truss_run CLI11::CLI11)
+
+# Durable jobs: submit latency and sustained jobs/s (in-process JobService).
+if(TARGET palletplan_jobs_rpc)
+  add_executable(jobs_bench jobs_bench.cc)
+  target_link_libraries(jobs_bench PRIVATE palletplan::jobs_rpc CLI11::CLI11)
+endif()
