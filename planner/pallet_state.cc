@@ -61,6 +61,7 @@ PalletState::PalletState(const Problem& problem)
             problem.params.resolution_mm),
       max_load_weight_g_(problem.order->pallet.max_load_weight_g) {
   for (const CaseType& c : problem.order->case_types) remaining_.push_back(c.quantity);
+  UpdateDropMaps(problem, nullptr);
 }
 
 double PalletState::WeightMap(int i, int j) const {
@@ -161,36 +162,39 @@ bool PalletState::OnSeveralBoxes(int i, int j, int fx, int fy, int32_t z) const 
   return false;
 }
 
-void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
-                                  Scratch& s) const {
+void PalletState::EvaluateRegion(const Problem& problem, const Orientation& o, int pi0, int pi1,
+                                 int pj0, int pj1, Scratch& s, std::vector<Candidate>& out) const {
   const Pallet& pal = problem.order->pallet;
   const BeamSearchParams& p = problem.params;
   const CaseType& ct = problem.order->case_types[o.type];
   const int r = maps_.resolution(), nx = maps_.nx(), ny = maps_.ny();
   const int fx = static_cast<int>((o.sx + r - 1) / r), fy = static_cast<int>((o.sy + r - 1) / r);
-  const int ni = static_cast<int>((pal.length_mm - o.sx) / r) + 1;
-  const int nj = static_cast<int>((pal.width_mm - o.sy) / r) + 1;
-    const int32_t* h = maps_.heights().data();
-  s.candidates.clear();
-  if (pal.max_load_weight_g > 0 && total_weight_g_ + ct.weight_g > pal.max_load_weight_g) return;
+  pi1 = std::min(pi1, static_cast<int>((pal.length_mm - o.sx) / r) + 1);
+  pj1 = std::min(pj1, static_cast<int>((pal.width_mm - o.sy) / r) + 1);
+  pi0 = std::max(pi0, 0);
+  pj0 = std::max(pj0, 0);
+  if (pi0 >= pi1 || pj0 >= pj1) return;
+  const int32_t* h = maps_.heights().data();
 
-  // Separable sliding maxima of the height map: v = max over fy cells along
-  // y, z = max over the footprint (the drop height), r = max over fx cells
-  // along x. v and r beside the footprint tell whether a side touches.
-  // All three share the grid's x-major layout (index i * ny + j).
-  const int n = nx * ny;
+  // The cells the positions read: footprints and the strips beside them.
+  const int ci0 = std::max(0, pi0 - 1), ci1 = std::min(nx, pi1 + fx);
+  const int cj0 = std::max(0, pj0 - 1), cj1 = std::min(ny, pj1 + fy);
+  const int sny = cj1 - cj0, n = (ci1 - ci0) * sny;
+  s.h.resize(n);
+  for (int i = ci0; i < ci1; ++i)
+    std::copy(h + i * ny + cj0, h + i * ny + cj1, s.h.begin() + (i - ci0) * sny);
+  // Separable window maxima of the height map over that sub-grid: v = max
+  // over fy cells along y, z = max over the footprint (the drop height),
+  // r = max over fx cells along x. v and r beside the footprint tell whether
+  // a side touches. All share the sub-grid's x-major layout.
   s.v.resize(n);
   s.z.resize(n);
   s.r.resize(n);
-  WindowMax(h, n, 1, fy, s.v.data(), s.slide);
-  WindowMax(s.v.data(), n, ny, fx, s.z.data(), s.slide);
-  WindowMax(h, n, ny, fx, s.r.data(), s.slide);
+  WindowMax(s.h.data(), n, 1, fy, s.v.data(), s.slide);
+  WindowMax(s.v.data(), n, sny, fx, s.z.data(), s.slide);
+  WindowMax(s.h.data(), n, sny, fx, s.r.data(), s.slide);
+  auto at = [&](int i, int j) { return (i - ci0) * sny + (j - cj0); };
 
-  double largest_volume = 0;
-  for (const Orientation& e : problem.orientations)
-    if (remaining_[e.type] > 0)
-      largest_volume = std::max(largest_volume, static_cast<double>(e.sx * e.sy * e.sz));
-  const double volume_criterion = static_cast<double>(o.sx * o.sy * o.sz) / largest_volume;
   const double base_area = static_cast<double>(o.sx * o.sy);
   const double surface = base_area + 2.0 * static_cast<double>((o.sx + o.sy) * o.sz);
 
@@ -209,9 +213,9 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
     return a;
   };
 
-  for (int i = 0; i < ni; ++i) {
-    for (int j = 0; j < nj; ++j) {
-      const int32_t z = s.z[i * ny + j];
+  for (int i = pi0; i < pi1; ++i) {
+    for (int j = pj0; j < pj1; ++j) {
+      const int32_t z = s.z[at(i, j)];
       if (z + o.sz > pal.max_load_height_mm) continue;
       // Pruning: the drop must touch something (a box above its base or the
       // pallet bounds) on an x side and on a y side, or on one side when it
@@ -223,10 +227,10 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
       // A neighbour whose top is within the height tolerance of the base is
       // on the same level, not beside the box (paper: 1 cm tolerance).
       const int32_t level = z + p.height_tolerance_mm;
-      const bool left = at_left || s.v[(i - 1) * ny + j] > level;
-      const bool right = at_right || s.v[(i + fx) * ny + j] > level;
-      const bool front = at_front || s.r[i * ny + j - 1] > level;
-      const bool back = at_back || s.r[i * ny + j + fy] > level;
+      const bool left = at_left || s.v[at(i - 1, j)] > level;
+      const bool right = at_right || s.v[at(i + fx, j)] > level;
+      const bool front = at_front || s.r[at(i, j - 1)] > level;
+      const bool back = at_back || s.r[at(i, j + fy)] > level;
       const bool x_touch = left || right, y_touch = front || back;
       if (!(x_touch && y_touch) && !((x_touch || y_touch) && OnSeveralBoxes(i, j, fx, fy, z)))
         continue;
@@ -292,19 +296,72 @@ void PalletState::EvaluateDropMap(const Problem& problem, const Orientation& o,
       cand.criteria.surface_support = std::min(1.0, (contact + side_area) / surface);
       cand.criteria.base_height =
           static_cast<double>(pal.max_load_height_mm - z) / pal.max_load_height_mm;
-      cand.criteria.volume = volume_criterion;
+      cand.criteria.volume = 0;  // set when the map is read: it changes with what is left
       cand.score = LocalScore(cand.criteria, p);
-      s.candidates.push_back(cand);
+      out.push_back(cand);
     }
+  }
+}
+
+void PalletState::ReadDropMap(const Problem& problem, int orientation,
+                              std::vector<Candidate>& out) const {
+  out.clear();
+  const Orientation& o = problem.orientations[orientation];
+  if (remaining_[o.type] == 0) return;
+  const Pallet& pal = problem.order->pallet;
+  const int64_t weight = problem.order->case_types[o.type].weight_g;
+  if (pal.max_load_weight_g > 0 && total_weight_g_ + weight > pal.max_load_weight_g) return;
+  double largest = 0;
+  for (const Orientation& e : problem.orientations)
+    if (remaining_[e.type] > 0) largest = std::max(largest, static_cast<double>(e.sx * e.sy * e.sz));
+  const double volume = static_cast<double>(o.sx * o.sy * o.sz) / largest;
+  out = drop_maps_[orientation];
+  for (Candidate& c : out) {
+    c.criteria.volume = volume;
+    c.score += problem.params.w_volume * volume;
+  }
+}
+
+std::vector<Candidate> PalletState::FreshDropMap(const Problem& problem, int orientation) const {
+  PalletState fresh = *this;
+  fresh.UpdateDropMaps(problem, nullptr);
+  std::vector<Candidate> out;
+  fresh.ReadDropMap(problem, orientation, out);
+  return out;
+}
+
+void PalletState::UpdateDropMaps(const Problem& problem, const Box* changed) {
+  thread_local Scratch s;
+  drop_maps_.resize(problem.orientations.size());
+  const int r = maps_.resolution();
+  for (size_t k = 0; k < problem.orientations.size(); ++k) {
+    const Orientation& o = problem.orientations[k];
+    std::vector<Candidate>& map = drop_maps_[k];
+    if (remaining_[o.type] == 0) {
+      std::vector<Candidate>().swap(map);
+      continue;
+    }
+    if (!changed) {
+      map.clear();
+      EvaluateRegion(problem, o, 0, maps_.nx(), 0, maps_.ny(), s, map);
+      continue;
+    }
+    // Positions whose footprint or side strips read a changed cell.
+    const FeatureMaps::CellRange c = maps_.Cells(*changed);
+    const int fx = static_cast<int>((o.sx + r - 1) / r), fy = static_cast<int>((o.sy + r - 1) / r);
+    const int pi0 = c.i0 - fx, pi1 = c.i1 + 1, pj0 = c.j0 - fy, pj1 = c.j1 + 1;
+    std::erase_if(map, [&](const Candidate& m) {
+      return m.i >= pi0 && m.i < pi1 && m.j >= pj0 && m.j < pj1;
+    });
+    EvaluateRegion(problem, o, pi0, pi1, pj0, pj1, s, map);
   }
 }
 
 void PalletState::FindDrops(const Problem& problem, int orientation, int k_local, Scratch& s,
                             std::vector<Drop>& out) const {
   const Orientation& o = problem.orientations[orientation];
-  if (remaining_[o.type] == 0) return;
   const CaseType& ct = problem.order->case_types[o.type];
-  EvaluateDropMap(problem, o, s);
+  ReadDropMap(problem, orientation, s.candidates);
   std::sort(s.candidates.begin(), s.candidates.end(), [](const Candidate& a, const Candidate& b) {
     if (a.score != b.score) return a.score > b.score;
     return a.i != b.i ? a.i < b.i : a.j < b.j;
@@ -344,8 +401,8 @@ std::optional<Drop> PalletState::DropAt(const Problem& problem, int orientation,
   const Orientation& o = problem.orientations[orientation];
   const CaseType& ct = problem.order->case_types[o.type];
   const int r = maps_.resolution();
-  if (remaining_[o.type] == 0 || x % r != 0 || y % r != 0) return std::nullopt;
-  EvaluateDropMap(problem, o, s);
+  if (x % r != 0 || y % r != 0) return std::nullopt;
+  ReadDropMap(problem, orientation, s.candidates);
   for (const Candidate& c : s.candidates) {
     if (c.i != x / r || c.j != y / r) continue;
     Drop d;
@@ -414,6 +471,7 @@ void PalletState::Apply(const Problem& problem, const Drop& d) {
   total_weight_g_ += ct.weight_g;
   support_count_ += static_cast<int64_t>(d.supports.size());
   hash_ ^= BoxKey(d.type, d.box);
+  UpdateDropMaps(problem, &d.box);
 }
 
 }  // namespace palletplan::internal

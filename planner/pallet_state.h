@@ -85,7 +85,7 @@ struct Candidate {
 
 // Scratch buffers reused across drop maps (one per search thread).
 struct Scratch {
-  std::vector<int32_t> v, z, r, slide;
+  std::vector<int32_t> h, v, z, r, slide;
   std::vector<Candidate> candidates;
   std::vector<Support> supports;
 };
@@ -106,6 +106,14 @@ class PalletState {
   // and diagnostics: FindDrops is the search's path.
   std::optional<Drop> DropAt(const Problem& problem, int orientation, int64_t x, int64_t y,
                              Scratch& scratch) const;
+
+  // The drop map of one orientation as it stands now (kept up to date by
+  // Apply), with the volume criterion of the boxes left; empty when the type
+  // is used up or would overload the pallet.
+  void ReadDropMap(const Problem& problem, int orientation, std::vector<Candidate>& out) const;
+  // The same map evaluated afresh over the whole grid, for tests of the
+  // incremental update.
+  std::vector<Candidate> FreshDropMap(const Problem& problem, int orientation) const;
 
   // GlobalScore (eq. 1) and dedupe key of this state with `drop` added,
   // without building that state.
@@ -135,10 +143,19 @@ class PalletState {
                 const std::vector<Support>& supports) const;
 
  private:
-  // Fills scratch.candidates with every position of the drop map that meets
-  // the hard constraints checked locally (all but the load carried through
-  // boxes further down, which LoadFits checks for the chosen ones).
-  void EvaluateDropMap(const Problem& problem, const Orientation& o, Scratch& scratch) const;
+  // Appends to `out` every position in [pi0, pi1) x [pj0, pj1) (grid
+  // positions, clipped to the map) of the drop map of `o` that meets the
+  // hard constraints checked locally (all but the load carried through boxes
+  // further down, which LoadFits checks for the chosen ones). The volume
+  // criterion is left out of the score (ReadDropMap adds it).
+  void EvaluateRegion(const Problem& problem, const Orientation& o, int pi0, int pi1, int pj0,
+                      int pj1, Scratch& scratch, std::vector<Candidate>& out) const;
+  // Brings the drop maps up to date: all of them (changed == nullptr), or
+  // only the positions that read a cell under the `changed` box, as the
+  // paper does ("updating the feature and drop maps only in the vicinity of
+  // the last drop"). What a drop's validity reads beyond those cells only
+  // tightens (capacities of the boxes below), and LoadFits re-checks it.
+  void UpdateDropMaps(const Problem& problem, const Box* changed);
   // True when the corners of the footprint at cells [i, i+fx) x [j, j+fy)
   // rest on at least two different boxes at height z (a cheap bridge test).
   bool OnSeveralBoxes(int i, int j, int fx, int fy, int32_t z) const;
@@ -162,6 +179,7 @@ class PalletState {
   std::vector<int32_t> visible_cells_;  // per box: cells where it is topmost
   std::vector<int32_t> visible_;        // boxes with visible cells
   std::vector<int64_t> remaining_;      // boxes left per case type
+  std::vector<std::vector<Candidate>> drop_maps_;  // valid drops per orientation
   int64_t max_load_weight_g_ = 0;       // the pallet's, 0 = no limit
   int64_t volume_ = 0;
   int64_t total_weight_g_ = 0;

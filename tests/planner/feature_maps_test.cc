@@ -2,7 +2,9 @@
 // the window maxima against a naive loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
+#include <tuple>
 
 #include "planner/feature_maps.h"
 #include "planner/pallet_state.h"
@@ -54,6 +56,17 @@ TEST(FeatureMaps, IncrementalEqualsRecomputedAfterEveryDrop) {
         const FeatureMaps brute = FeatureMaps::Recompute(
             order.pallet.length_mm, order.pallet.width_mm, res, boxes);
         ASSERT_TRUE(brute == state.maps()) << "seed " << seed << " res " << res << " step " << step;
+        // The drop maps, updated around each drop, equal maps evaluated afresh.
+        for (int o = 0; o < static_cast<int>(problem.orientations.size()); ++o) {
+          std::vector<internal::Candidate> inc, fresh = state.FreshDropMap(problem, o);
+          state.ReadDropMap(problem, o, inc);
+          auto key = [](const internal::Candidate& c) { return std::tuple(c.i, c.j, c.z, c.score); };
+          auto less = [&](const auto& a, const auto& b) { return key(a) < key(b); };
+          std::sort(inc.begin(), inc.end(), less);
+          std::sort(fresh.begin(), fresh.end(), less);
+          ASSERT_EQ(inc.size(), fresh.size()) << "seed " << seed << " step " << step << " o " << o;
+          for (size_t c = 0; c < inc.size(); ++c) ASSERT_EQ(key(inc[c]), key(fresh[c]));
+        }
       }
     }
   }
