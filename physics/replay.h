@@ -5,7 +5,12 @@
 // call; fixed time step; deterministic (same input -> bit-identical report).
 // Bullet never appears in this header: callers see plain structs.
 //
-// Thread safety: Replay() is reentrant; concurrent calls share nothing.
+// Thread safety: Replay() is reentrant; concurrent calls share no state of
+// their own (Bullet keeps a few global statistics counters, e.g. gNumManifold,
+// that concurrent worlds update without locks; they do not affect results).
+//
+// Cost: see docs/BENCHMARKS.md ("Physics replay"); the transport test costs
+// several times the build (four fresh worlds, every box dynamic).
 #pragma once
 
 #include <string>
@@ -26,15 +31,17 @@ struct ReplayParams {
   double time_step_s = 0;
   int solver_iterations = 20;
   // Settling time after each box is added, and for the finished load. These
-  // are the longest settles: a settle ends early once it has run its minimum
-  // (settle_min_per_box_s / final_settle_min_s) and every simulated box has
-  // been at rest (see rest_*) for rest_steps consecutive steps. A box that is
-  // tipping or sliding is never at rest, so it runs the whole time.
+  // are the longest settles: a settle ends early at the end of the first rest
+  // window (rest_steps steps) after its minimum (settle_min_per_box_s /
+  // final_settle_min_s) in which every simulated box was at rest. A box that
+  // is tipping or sliding is never at rest, so it runs the whole time.
   double settle_per_box_s = 0.25;
   double final_settle_s = 2.0;
   double settle_min_per_box_s = 0.05;
   double final_settle_min_s = 0.25;
-  // At rest: every simulated box slower than these (mm/s, degrees/s).
+  // At rest: over the window every simulated box moved and turned slower than
+  // these on average (mm/s, degrees/s). A window mean, not one step's
+  // velocity: Bullet's resting contacts jitter at several mm/s.
   double rest_linear_mm_s = 2.0;
   double rest_angular_deg_s = 0.5;
   int rest_steps = 6;
@@ -68,7 +75,10 @@ struct ReplayParams {
   double max_displacement_mm = 10.0;
   double max_rotation_deg = 2.0;
   // Transport test (EUMOS 40509 spirit): tilted gravity in +x, -x, +y, -y,
-  // raised in steps up to the maximum; reports the largest level held.
+  // raised in steps up to the maximum; reports the largest level held. "+x"
+  // = the load is pushed toward +x by a horizontal a = level * g. A level is
+  // lost when a box moves past the verdict thresholds (measured from its pose
+  // at the start of the ramp).
   bool transport_test = true;
   double transport_max_g = 0.5;
   double transport_step_g = 0.05;
