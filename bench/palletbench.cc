@@ -3,7 +3,9 @@
 // and DIR/summary.csv:
 //   order, boxes ordered, stacked, density, avg box support, avg face
 //   contacts, seconds, peak RSS, then verdict, replay seconds, checker errors,
-//   best k, robot-packable.
+//   best k, robot-packable, and volume utilisation (box volume over the
+//   pallet's length x width x max load height, the container measure of the
+//   BR benchmarks).
 // Each order runs in a child process so that its peak RSS is its own.
 // Truss jobs (files with `parts` and `bins`, FORMATS.md) among the inputs go
 // through the truss placer and the bin replay instead (bench/truss_run.h):
@@ -55,10 +57,15 @@ std::string RunOrder(const std::string& path, const std::string& out_dir,
   if (absl::Status s = WritePlanFile(out, plan, report); !s.ok())
     return absl::StrFormat("%s,ERROR,%s", name, s.ToString());
   const PlanMetrics& m = plan.metrics;
-  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s", name, m.boxes_ordered,
-                         m.boxes_stacked, m.stack_density, m.avg_box_support, m.avg_face_contacts,
-                         m.runtime_s, physics::VerdictName(report.verdict), report.wall_s,
-                         errors.size(), plan.best_k, plan.robot_packable ? "yes" : "no");
+  double volume = 0;
+  for (const Placement& p : plan.placements) volume += static_cast<double>(p.box.volume());
+  const double utilisation = volume / (static_cast<double>(plan.pallet.length_mm) *
+                                       plan.pallet.width_mm * plan.pallet.max_load_height_mm);
+  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f", name,
+                         m.boxes_ordered, m.boxes_stacked, m.stack_density, m.avg_box_support,
+                         m.avg_face_contacts, m.runtime_s, physics::VerdictName(report.verdict),
+                         report.wall_s, errors.size(), plan.best_k,
+                         plan.robot_packable ? "yes" : "no", utilisation);
 }
 
 // Runs RunOrder in a child; returns its line with the child's peak RSS (MiB)
@@ -136,7 +143,7 @@ int main(int argc, char** argv) {
   std::ofstream csv(std::filesystem::path(out_dir) / "summary.csv");
   const std::string header =
       "order,boxes_ordered,stacked,density,avg_box_support,avg_face_contacts,seconds,peak_rss_mib,"
-      "verdict,replay_s,check_errors,best_k,robot_packable";
+      "verdict,replay_s,check_errors,best_k,robot_packable,utilisation";
   csv << header << "\n";
   std::cout << header << std::endl;
   int failures = 0;
