@@ -191,6 +191,10 @@ Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToke
     for (const RunResult& r : runs)
       if (r.stopped != StopReason::kNone) stopped = r.stopped;
   }
+  if (progress && best) {
+    const int placed = static_cast<int>(best->state->boxes().size());
+    progress({best->k, placed, placed, best->score, done.load(), static_cast<int>(ks.size())});
+  }
   Plan plan;
   if (best) {
     plan = ToPlan(order, problem, *best->state);

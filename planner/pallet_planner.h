@@ -67,8 +67,10 @@ struct BeamSearchParams {
 // Clips out-of-range values to sane ones (resolution >= 1, k_max >= 1, ...).
 BeamSearchParams SanitizeParams(BeamSearchParams p);
 
-// Progress of a running plan, for job watchers. Called from worker threads,
-// possibly concurrently; must be cheap and thread-safe.
+// Progress of a running plan, for job watchers. Called from worker threads
+// (serialised by the planner), after every beam iteration, and once more at
+// the end with the chosen run (runs_done == runs_total unless stopped).
+// Must be cheap.
 struct PlanProgress {
   int k = 0;                // k of the run reporting
   int iteration = 0;        // beam iteration (boxes placed on the best state)
