@@ -135,6 +135,7 @@ void Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
               name.c_str(), plan.placements.size(), physics::VerdictName(last.verdict), last.steps, last.build_steps,
               last.simulated_s, walls[walls.size() / 2], walls.front(), cpus[cpus.size() / 2]);
   if (last.first_moved_index >= 0) std::printf("  first mover %d", last.first_moved_index);
+  if (!last.transport.empty()) std::printf("  transport sim %.1f s:", last.transport_simulated_s);
   for (const auto& t : last.transport) std::printf("  %s %.2fg", t.direction.c_str(), t.held_g);
   std::printf("\n");
   std::fflush(stdout);
