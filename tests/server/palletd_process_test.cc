@@ -98,7 +98,8 @@ v1::PlanPalletRequest SlowOrder() {
 }
 
 TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
-  Palletd palletd({"--listen", "127.0.0.1:0", "--grace-ms", "300", "--log-level", "warn"});
+  Palletd palletd(
+      {"--listen", "127.0.0.1:0", "--grace-ms", "300", "--log-level", "warn", "--no-jobs"});
   const std::string line = palletd.ReadLine();
   std::smatch m;
   ASSERT_TRUE(std::regex_search(line, m, std::regex(R"(^palletd listening on 127\.0\.0\.1:(\d+)\n$)")))
@@ -142,7 +143,7 @@ TEST(PalletdProcess, BadFlagsExitWithCode2AndAnUnbindableAddressWith1) {
     EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 2);
   }
   {
-    Palletd palletd({"--listen", "256.1.1.1:0", "--log-level", "off"});
+    Palletd palletd({"--listen", "256.1.1.1:0", "--log-level", "off", "--no-jobs"});
     EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 1);
   }
 }

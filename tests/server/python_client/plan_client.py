@@ -47,7 +47,8 @@ def generate_stubs(out_dir, include_dirs, protos):
 
 
 def start_palletd(path):
-    proc = subprocess.Popen([path, "--listen", "127.0.0.1:0", "--log-level", "warn"],
+    # --no-jobs: this client tests PalletService; no job store file is created.
+    proc = subprocess.Popen([path, "--listen", "127.0.0.1:0", "--log-level", "warn", "--no-jobs"],
                             stdout=subprocess.PIPE, text=True)
     line = proc.stdout.readline()
     m = re.match(r"palletd listening on (\S+):(\d+)$", line.strip())
