@@ -1,0 +1,306 @@
+// palletctl end to end: the real palletctl binary against a real palletd on
+// 127.0.0.1 port 0. Checks exit codes, the plan file (parsed as a
+// palletplan.v1.Plan and checked geometrically here, independent of the
+// planner), error messages naming the field, and the --json output.
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "palletplan/v1/pallet.pb.h"
+#include "server/plan_files.h"
+#include "tests/clients/subprocess.h"
+
+namespace palletplan {
+namespace {
+
+namespace v1 = palletplan::v1;
+using palletplan::testing::Palletd;
+using palletplan::testing::RunCommand;
+using palletplan::testing::RunResult;
+
+// palletctl's documented exit codes (clients/palletctl/common.h), restated
+// here: the test pins the contract, not the enum.
+constexpr int kOk = 0, kUsage = 2, kInvalidInput = 3, kNotStable = 4, kUnreachable = 5;
+
+const std::string kData = std::string(PALLETPLAN_TEST_DATA) + "/clients/";
+const std::string kOrder = kData + "palDay1R1.json";
+// Moderate planner options for speed (a short sweep, no transport test);
+// the defaults are exercised by scripts/run-example.sh.
+const std::vector<std::string> kFast = {"--k-max", "6", "--no-transport-test"};
+
+class PalletctlTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    palletd_ = std::make_unique<Palletd>();
+    std::string error;
+    if (!palletd_->Start(PALLETD_PATH, {}, &error)) {
+      start_error_ = new std::string(error);
+      palletd_.reset();
+    }
+  }
+  static void TearDownTestSuite() { palletd_.reset(); }
+
+  void SetUp() override {
+    ASSERT_NE(palletd_, nullptr) << (start_error_ ? *start_error_ : "");
+    dir_ = palletplan::testing::MakeTempDir();
+  }
+
+  // palletctl ARGS... --server <palletd>.
+  RunResult Ctl(std::vector<std::string> args) {
+    args.insert(args.begin(), PALLETCTL_PATH);
+    args.push_back("--server");
+    args.push_back(palletd_->address());
+    RunResult r = RunCommand(args);
+    if (HasFailure()) ADD_FAILURE() << "palletd log:\n" << palletd_->Log();
+    return r;
+  }
+
+  static std::vector<std::string> Cat(std::vector<std::string> a,
+                                      const std::vector<std::string>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  }
+
+  static inline std::unique_ptr<Palletd> palletd_;
+  static inline std::string* start_error_ = nullptr;
+  std::string dir_;
+};
+
+// Independent checks of a plan file against its order: counts add up, skus
+// exist, extents are the item's sides in an upright orientation, boxes stay
+// on the pallet and under the height, no two overlap, seq is 1..n.
+void ExpectValidPlan(const v1::Plan& plan, const v1::PlanPalletRequest& order) {
+  std::map<std::string, v1::Item> items;
+  int ordered = 0;
+  for (const v1::Item& item : order.items()) {
+    items[item.sku()] = item;
+    ordered += item.quantity();
+  }
+  int unplaced = 0;
+  for (const v1::Unplaced& u : plan.unplaced()) unplaced += u.quantity();
+  EXPECT_EQ(plan.metrics().boxes_ordered(), ordered);
+  EXPECT_EQ(plan.metrics().boxes_stacked(), plan.placements_size());
+  EXPECT_EQ(plan.placements_size() + unplaced, ordered);
+  EXPECT_GT(plan.placements_size(), 0);
+
+  std::vector<int> seqs;
+  const auto& ps = plan.placements();
+  for (int i = 0; i < ps.size(); ++i) {
+    const v1::Placement& p = ps[i];
+    seqs.push_back(p.seq());
+    ASSERT_TRUE(items.count(p.sku())) << "placement " << i << " sku " << p.sku();
+    const v1::Item& item = items[p.sku()];
+    // Upright (allowed_up HEIGHT only in this order): height vertical, the
+    // other two sides in either horizontal order.
+    EXPECT_DOUBLE_EQ(p.size_z_mm(), item.height_mm()) << i;
+    EXPECT_TRUE((p.size_x_mm() == item.length_mm() && p.size_y_mm() == item.width_mm()) ||
+                (p.size_x_mm() == item.width_mm() && p.size_y_mm() == item.length_mm()))
+        << i;
+    EXPECT_GE(p.x_mm(), 0) << i;
+    EXPECT_GE(p.y_mm(), 0) << i;
+    EXPECT_GE(p.z_mm(), 0) << i;
+    EXPECT_LE(p.x_mm() + p.size_x_mm(), order.pallet().length_mm()) << i;
+    EXPECT_LE(p.y_mm() + p.size_y_mm(), order.pallet().width_mm()) << i;
+    EXPECT_LE(p.z_mm() + p.size_z_mm(), order.pallet().max_load_height_mm()) << i;
+    for (int j = 0; j < i; ++j) {
+      const v1::Placement& q = ps[j];
+      const bool apart = p.x_mm() + p.size_x_mm() <= q.x_mm() ||
+                         q.x_mm() + q.size_x_mm() <= p.x_mm() ||
+                         p.y_mm() + p.size_y_mm() <= q.y_mm() ||
+                         q.y_mm() + q.size_y_mm() <= p.y_mm() ||
+                         p.z_mm() + p.size_z_mm() <= q.z_mm() ||
+                         q.z_mm() + q.size_z_mm() <= p.z_mm();
+      EXPECT_TRUE(apart) << "placements " << j << " and " << i << " overlap";
+    }
+  }
+  std::sort(seqs.begin(), seqs.end());
+  for (int i = 0; i < static_cast<int>(seqs.size()); ++i) EXPECT_EQ(seqs[i], i + 1);
+}
+
+TEST_F(PalletctlTest, PlanGoodOrderExitsZeroAndWritesValidStablePlan) {
+  const std::string plan_path = dir_ + "/plan.json";
+  // Transport test on here (the default), so its figures are printed.
+  const RunResult r = Ctl({"plan", kOrder, "-o", plan_path, "--k-max", "6"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+
+  v1::Plan plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(kOrder);
+  ASSERT_TRUE(order.ok()) << order.status();
+  ExpectValidPlan(plan, *order);
+  EXPECT_EQ(plan.order_id(), "palDay1R1");
+  EXPECT_EQ(plan.verification().verdict(), v1::STABLE);
+  EXPECT_EQ(plan.verification().transport_size(), 4);
+
+  // The summary states the figures of the plan file.
+  EXPECT_NE(r.out.find("boxes stacked:  " + std::to_string(plan.metrics().boxes_stacked()) +
+                       " of " + std::to_string(plan.metrics().boxes_ordered())),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("transport held:"), std::string::npos) << r.out;
+}
+
+TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {
+  const std::string plan_path = dir_ + "/plan.json";
+  ASSERT_EQ(Ctl(Cat({"plan", kOrder, "-o", plan_path}, kFast)).exit_code, kOk);
+  const RunResult r =
+      Ctl({"verify", plan_path, "--order", kOrder, "--no-transport-test"});
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
+}
+
+TEST_F(PalletctlTest, VerifyTippingPlanExitsNotStable) {
+  // The top cube's centre of mass is 50 mm past its support's edge.
+  const RunResult r = Ctl({"verify", kData + "tipping_plan.json", "--order",
+                           kData + "tipping_order.json", "--no-transport-test"});
+  EXPECT_EQ(r.exit_code, kNotStable) << r.out << r.err;
+  EXPECT_NE(r.out.find("UNSTABLE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("first mover:    box 1"), std::string::npos) << r.out;
+}
+
+TEST_F(PalletctlTest, VerifyFloatingPlanIsInvalidInput) {
+  const RunResult r = Ctl({"verify", kData + "floating_plan.json", "--order",
+                           kData + "tipping_order.json"});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("INVALID_ARGUMENT"), std::string::npos) << r.err;
+}
+
+TEST_F(PalletctlTest, InvalidOrderExitsInvalidInputNamingTheField) {
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(kOrder);
+  ASSERT_TRUE(order.ok());
+  order->mutable_items(1)->set_length_mm(-5);
+  const std::string bad = dir_ + "/bad_order.json";
+  ASSERT_TRUE(WriteJsonFile(bad, *order).ok());
+
+  const RunResult r = Ctl({"plan", bad, "-o", dir_ + "/plan.json"});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("items[1].length_mm"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("INVALID_ARGUMENT"), std::string::npos) << r.err;
+}
+
+TEST_F(PalletctlTest, QuantityZeroExitsInvalidInputNamingTheField) {
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(kOrder);
+  ASSERT_TRUE(order.ok());
+  order->mutable_items(0)->set_quantity(0);
+  const std::string bad = dir_ + "/bad_order.json";
+  ASSERT_TRUE(WriteJsonFile(bad, *order).ok());
+
+  const RunResult r = Ctl({"plan", bad});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("items[0].quantity"), std::string::npos) << r.err;
+}
+
+TEST_F(PalletctlTest, UnreadableOrderFileExitsInvalidInputNamingTheFile) {
+  const std::string broken = dir_ + "/broken.json";
+  {
+    std::ofstream(broken) << "{\"order_id\": \"x\", \"pallet\": ";
+  }
+  RunResult r = Ctl({"plan", broken});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("broken.json"), std::string::npos) << r.err;
+
+  r = Ctl({"plan", dir_ + "/does_not_exist.json"});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("does_not_exist.json"), std::string::npos) << r.err;
+}
+
+TEST_F(PalletctlTest, FlagsOverrideOrderOptions) {
+  // The file asks for k_fixed 6 and verification; the flags say k 1, none.
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(kOrder);
+  ASSERT_TRUE(order.ok());
+  order->mutable_options()->set_k_fixed(6);
+  order->mutable_options()->set_verify(true);
+  const std::string path = dir_ + "/order.json";
+  ASSERT_TRUE(WriteJsonFile(path, *order).ok());
+
+  const std::string plan_path = dir_ + "/plan.json";
+  const RunResult r = Ctl({"plan", path, "-o", plan_path, "--k-fixed", "1", "--no-verify"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;  // NOT_RUN asked for: exit 0
+  v1::Plan plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());
+  EXPECT_EQ(plan.metrics().best_k(), 1);
+  EXPECT_EQ(plan.verification().verdict(), v1::NOT_RUN);
+}
+
+TEST_F(PalletctlTest, JsonOutputParsesAndMatchesThePlanFile) {
+  const std::string plan_path = dir_ + "/plan.json";
+  const RunResult r = Ctl(Cat({"plan", kOrder, "-o", plan_path, "--json"}, kFast));
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << r.out;
+  v1::Plan plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());
+  EXPECT_EQ(out["exit_code"], 0);
+  EXPECT_EQ(out["order_id"], "palDay1R1");
+  EXPECT_EQ(out["plan_file"], plan_path);
+  EXPECT_EQ(out["metrics"]["boxes_stacked"], plan.metrics().boxes_stacked());
+  EXPECT_EQ(out["metrics"]["boxes_ordered"], plan.metrics().boxes_ordered());
+  EXPECT_DOUBLE_EQ(out["metrics"]["stack_density"].get<double>(),
+                   plan.metrics().stack_density());
+  EXPECT_EQ(out["verification"]["verdict"], "STABLE");
+  EXPECT_EQ(out["unplaced"].size(), static_cast<size_t>(plan.unplaced_size()));
+
+  const RunResult h = Ctl({"health", "--json"});
+  ASSERT_EQ(h.exit_code, kOk) << h.out << h.err;
+  const nlohmann::json health = nlohmann::json::parse(h.out, nullptr, false);
+  ASSERT_FALSE(health.is_discarded()) << h.out;
+  EXPECT_EQ(health["status"], "SERVING");
+}
+
+TEST_F(PalletctlTest, JsonErrorOutputParses) {
+  const RunResult r = Ctl({"plan", dir_ + "/missing.json", "--json"});
+  EXPECT_EQ(r.exit_code, kInvalidInput);
+  const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << r.out;
+  EXPECT_EQ(out["exit_code"], kInvalidInput);
+  EXPECT_TRUE(out["error"]["message"].is_string());
+}
+
+TEST_F(PalletctlTest, HealthIsServing) {
+  const RunResult r = Ctl({"health"});
+  EXPECT_EQ(r.exit_code, kOk) << r.err;
+  EXPECT_EQ(r.out, "SERVING\n");
+}
+
+TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan"}).exit_code, kUsage);           // no order
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "no-such-command"}).exit_code, kUsage);
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--k-max", "many"}).exit_code, kUsage);
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--robot", "octopus"}).exit_code, kUsage);
+}
+
+TEST(PalletctlNoServerTest, UnreachableServerExitsUnreachable) {
+  const int port = palletplan::testing::UnusedPort();
+  ASSERT_GT(port, 0);
+  const std::string server = "127.0.0.1:" + std::to_string(port);
+  const std::string order = kOrder;
+
+  RunResult r = RunCommand({PALLETCTL_PATH, "plan", order, "--server", server});
+  EXPECT_EQ(r.exit_code, kUnreachable) << r.out << r.err;
+  EXPECT_NE(r.err.find("UNAVAILABLE"), std::string::npos) << r.err;
+
+  r = RunCommand({PALLETCTL_PATH, "health", "--server", server, "--deadline", "5"});
+  EXPECT_EQ(r.exit_code, kUnreachable) << r.out << r.err;
+
+  r = RunCommand({PALLETCTL_PATH, "--json", "health", "--server", server});
+  EXPECT_EQ(r.exit_code, kUnreachable);
+  const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << r.out;
+  EXPECT_EQ(out["error"]["code"], "UNAVAILABLE");
+}
+
+TEST_F(PalletctlTest, ShortDeadlineExitsUnreachable) {
+  // 1 ms cannot hold a plan with the replay.
+  const RunResult r = Ctl({"plan", kOrder, "--deadline", "0.001"});
+  EXPECT_EQ(r.exit_code, kUnreachable) << r.out << r.err;
+  EXPECT_NE(r.err.find("DEADLINE_EXCEEDED"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace palletplan
