@@ -81,12 +81,20 @@ absl::Status JobRunner::Start() {
 
 void JobRunner::Shutdown(absl::Duration grace) {
   {
+    // stopping_ is set under claim_mu_ too: a worker checks it under claim_mu_
+    // before it claims, so every job claimed before this point is already in
+    // running_ below and gets its stop request (a job claimed after the check
+    // in Shutdown would otherwise run unstopped and the join would hang).
+    absl::MutexLock cl(&claim_mu_);
     absl::MutexLock l(&mu_);
     if (shut_down_) return;
     shut_down_ = true;
     stopping_ = true;
     work_cv_.SignalAll();
     stop_cv_.SignalAll();
+  }
+  {
+    absl::MutexLock l(&mu_);
     auto idle = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return running_.empty(); };
     mu_.AwaitWithTimeout(absl::Condition(&idle), grace);
     for (auto& [id, r] : running_) {
@@ -230,6 +238,12 @@ void JobRunner::WorkerLoop(int index) {
     std::optional<Job> claimed;
     {
       absl::MutexLock cl(&claim_mu_);
+      {
+        // Under claim_mu_, so Shutdown cannot begin between this check and the
+        // job's registration in running_ (see Shutdown).
+        absl::MutexLock l(&mu_);
+        if (stopping_) return;
+      }
       absl::StatusOr<std::optional<Job>> c = store_->ClaimNext(options_.worker_id, options_.lease_ms);
       if (!c.ok()) {
         spdlog::error("jobs: worker {}: claim failed: {}", index, c.status().ToString());

@@ -150,7 +150,8 @@ class JobRunner {
   JobRunnerOptions options_;
 
   // Held across claim + registration and across store cancel + lookup, so a
-  // cancel never slips between a claim and the job's registration.
+  // cancel never slips between a claim and the job's registration; Shutdown
+  // sets stopping_ under it, so no job is claimed unseen by Shutdown.
   absl::Mutex claim_mu_;
   absl::Mutex mu_ ABSL_ACQUIRED_AFTER(claim_mu_);
   absl::CondVar work_cv_;  // new work or stopping (workers)
