@@ -26,17 +26,20 @@ absl::Status RunStoppable(WorkerPool& pool, const CallContext& call, const RunLi
   }
   ASSIGN_OR_RETURN(std::future<void> done, pool.Submit([&work, token] { work(token); }, wait));
 
+  // A call past its deadline also reads as cancelled; the token's own
+  // deadline (no later than the call's) stops that work as kDeadline, so
+  // only a real cancel is passed on.
+  auto past_deadline = [&] { return call.deadline() && Clock::now() >= *call.deadline(); };
   bool stop_requested = false;
   while (done.wait_for(limits.poll) != std::future_status::ready) {
-    if (!stop_requested && call.IsCancelled()) {
+    if (!stop_requested && call.IsCancelled() && !past_deadline()) {
       source.RequestStop();
       stop_requested = true;
     }
   }
   done.get();  // rethrows what the work threw (a bug: let it surface)
 
-  const bool past_deadline = call.deadline() && Clock::now() >= *call.deadline();
-  if (past_deadline) return absl::DeadlineExceededError("deadline exceeded, planning stopped");
+  if (past_deadline()) return absl::DeadlineExceededError("deadline exceeded, planning stopped");
   if (stop_requested || call.IsCancelled()) {
     return absl::CancelledError("call cancelled, planning stopped");
   }
