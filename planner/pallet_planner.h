@@ -3,7 +3,7 @@
 //
 // A global beam search over stack states (k_global), each state expanded by a
 // local search over drop maps (k_local best drops per case type and
-// orientation); the k sweep runs k = k_local = k_global = 1, 6, 11, ... up to
+// orientation); the k sweep runs k = k_local = k_global = 1, 5, 10, ... up to
 // k_max and keeps the best plan by GlobalScore.
 //
 // Deterministic: the result depends only on the order and the params, never
@@ -27,7 +27,8 @@ struct BeamSearchParams {
   // neighbour whose top is at most this far above a drop's base is not a
   // side support of it.
   int height_tolerance_mm = 10;
-  // The k sweep: k = 1, 1 + k_step, ... <= k_max (paper: k_max = 25, step 5).
+  // The k sweep: k = 1, k_step, 2 k_step, ... <= k_max (paper: k_max = 25, step 5:
+  // six runs, 1, 5, 10, 15, 20, 25).
   int k_max = 25;
   int k_step = 5;
   // When > 0, run only this k (k_local = k_global = k), no sweep.
