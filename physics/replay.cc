@@ -732,6 +732,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& p, Stop
     const SettleOutcome o = sim.Settle(std::min(min_box, max_box), max_box,
                                        /*end_on_move=*/p.stop_at_first_move);
     note_mover(o, "settling after " + in.Name(k) + " was placed");
+    if (p.on_box) p.on_box(k + 1, n);
     if (report.first_moved_index >= 0) break;
   }
   report.build_steps = sim.steps();

@@ -13,6 +13,7 @@
 // several times the build (four fresh worlds, every box dynamic).
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -86,6 +87,11 @@ struct ReplayParams {
   // A level is held once it has run this long and the load is at rest
   // (rest_*); a load that is moving runs the whole transport_hold_s.
   double transport_min_hold_s = 0.1;
+
+  // Progress of the build, for job watchers: called in the replaying thread
+  // after each box has settled, with (boxes built so far, boxes in all).
+  // Must be cheap. Empty = none.
+  std::function<void(int done, int total)> on_box;
 };
 
 // Checks the parameters: INVALID_ARGUMENT naming the field ("params.friction:

@@ -127,6 +127,18 @@ TEST(ReplayColumnTest, TwoMetreColumnIsStable) {
   EXPECT_EQ(report->max_rotation_deg, 2.0);
 }
 
+TEST(ReplayColumnTest, ReportsBuildProgressAfterEachBox) {
+  const Plan plan = Column(4, 400, 300, 250, 12);
+  ReplayParams params;
+  params.transport_test = false;
+  std::vector<std::pair<int, int>> seen;
+  params.on_box = [&](int done, int total) { seen.emplace_back(done, total); };
+  auto report = Replay(plan, params);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->verdict, Verdict::kStable);
+  EXPECT_EQ(seen, (std::vector<std::pair<int, int>>{{1, 4}, {2, 4}, {3, 4}, {4, 4}}));
+}
+
 TEST(ReplayColumnTest, ColumnAboveTwoMetresUsesHalfStepAndIsStable) {
   const Plan plan = Column(10, 400, 300, 250, 12);  // 2500 mm
   auto report = Replay(plan, NoTransport());

@@ -96,6 +96,7 @@ absl::StatusOr<std::string> RunPallet(const v1::PlanPalletRequest& request, cons
   std::optional<std::chrono::steady_clock::time_point> deadline;
   if (in.options.time_limit) deadline = std::chrono::steady_clock::now() + *in.options.time_limit;
   LinkedStop linked(stop, deadline);
+  JobProgress last = base;  // the planner's last report, for the replay's
   const ProgressFn on_plan = [&](const PlanProgress& p) {
     JobProgress jp = base;
     jp.k = p.k;
@@ -108,6 +109,14 @@ absl::StatusOr<std::string> RunPallet(const v1::PlanPalletRequest& request, cons
       jp.phase = "VERIFYING";  // the sweep is over: sequence and replay follow
       jp.replay_total = in.options.pipeline.verify ? p.boxes_placed : 0;
     }
+    last = jp;
+    progress(jp);
+  };
+  in.options.pipeline.replay.on_box = [&](int done, int total) {
+    JobProgress jp = last;
+    jp.phase = "VERIFYING";
+    jp.replay_done = done;
+    jp.replay_total = total;
     progress(jp);
   };
   ASSIGN_OR_RETURN(VerifiedPlan verified,

@@ -271,6 +271,12 @@ TEST_F(JobServiceTest, RealPipelineJobReturnsAVerifiedPlan) {
     }
   }
   EXPECT_TRUE(planning);
+  // Replay progress, in the VERIFYING events that got through the throttle,
+  // counts boxes built (0 before the replay starts) out of the boxes placed.
+  for (const auto& e : events) {
+    if (e.progress().phase() != "VERIFYING") continue;
+    EXPECT_LE(e.progress().replay_done(), e.progress().replay_total());
+  }
   v1::Job job = Get(a.job().job_id(), true);
   const v1::Plan& plan = job.result().pallet().plan();
   EXPECT_EQ(plan.order_id(), "real");
