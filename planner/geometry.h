@@ -34,6 +34,17 @@ inline int64_t FootprintOverlap(const Box& a, const Box& b) {
          OverlapLength(a.y, a.max_y(), b.y, b.max_y());
 }
 
+// The overlap of the two footprints (top view) as a box at a's height; its
+// x/y extents are 0 when the footprints do not overlap.
+inline Box FootprintIntersection(const Box& a, const Box& b) {
+  Box c = a;
+  c.x = std::max(a.x, b.x);
+  c.y = std::max(a.y, b.y);
+  c.size_x = std::max<int64_t>(0, std::min(a.max_x(), b.max_x()) - c.x);
+  c.size_y = std::max<int64_t>(0, std::min(a.max_y(), b.max_y()) - c.y);
+  return c;
+}
+
 // True when the interiors of the two boxes intersect (touching faces do not).
 inline bool Interpenetrate(const Box& a, const Box& b) {
   return OverlapLength(a.x, a.max_x(), b.x, b.max_x()) > 0 &&

@@ -96,9 +96,8 @@ bool PalletState::ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
     for (const Support& s : under) total += s.area_mm2;
     for (const Support& s : under) {
       if (s.index == FeatureMaps::kDeck) continue;
-      const Box& b = boxes_[s.index].box;
-      const double cx = (std::max(upper.x, b.x) + std::min(upper.max_x(), b.max_x())) / 2.0;
-      const double cy = (std::max(upper.y, b.y) + std::min(upper.max_y(), b.max_y())) / 2.0;
+      const Box c = ContactRect(upper, s);
+      const double cx = c.x + c.size_x / 2.0, cy = c.y + c.size_y / 2.0;
       const double share = g * s.area_mm2 / total;
       Load& l = pending[s.index];
       l.g += share;
@@ -116,24 +115,32 @@ bool PalletState::ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
   return true;
 }
 
-bool PalletState::Balanced(const Problem& problem, int32_t k, double cx, double cy) const {
-  const PlacedBox& pb = boxes_[k];
-  if (pb.box.z == 0) return true;  // on the deck: the whole base is support
-  const double mx = problem.params.com_margin_fraction * pb.box.size_x;
-  const double my = problem.params.com_margin_fraction * pb.box.size_y;
-  bool q[4] = {false, false, false, false};
-  for (const Support& s : pb.supports) {
-    const Box& b = boxes_[s.index].box;
-    const double x0 = std::max(pb.box.x, b.x), x1 = std::min(pb.box.max_x(), b.max_x());
-    const double y0 = std::max(pb.box.y, b.y), y1 = std::min(pb.box.max_y(), b.max_y());
-    const bool lo_x = x0 <= cx - mx, hi_x = x1 >= cx + mx;
-    const bool lo_y = y0 <= cy - my, hi_y = y1 >= cy + my;
+Box PalletState::ContactRect(const Box& upper, const Support& s) const {
+  return s.index == FeatureMaps::kDeck ? upper : FootprintIntersection(upper, boxes_[s.index].box);
+}
+
+bool PalletState::CentreOverSupport(const Problem& problem, const Box& box,
+                                    const std::vector<Support>& supports, double cx,
+                                    double cy) const {
+  const double mx = problem.params.com_margin_fraction * box.size_x;
+  const double my = problem.params.com_margin_fraction * box.size_y;
+  bool q[4] = {false, false, false, false};  // (-,-) (+,-) (-,+) (+,+)
+  for (const Support& s : supports) {
+    const Box c = ContactRect(box, s);
+    const bool lo_x = c.x <= cx - mx, hi_x = c.max_x() >= cx + mx;
+    const bool lo_y = c.y <= cy - my, hi_y = c.max_y() >= cy + my;
     q[0] |= lo_x && lo_y;
     q[1] |= hi_x && lo_y;
     q[2] |= lo_x && hi_y;
     q[3] |= hi_x && hi_y;
   }
   return q[0] && q[1] && q[2] && q[3];
+}
+
+bool PalletState::Balanced(const Problem& problem, int32_t k, double cx, double cy) const {
+  const PlacedBox& pb = boxes_[k];
+  if (pb.box.z == 0) return true;  // on the deck: the whole base is support
+  return CentreOverSupport(problem, pb.box, pb.supports, cx, cy);
 }
 
 bool PalletState::LoadFits(const Problem& problem, int64_t weight_g, const Box& footprint,
@@ -239,22 +246,14 @@ void PalletState::EvaluateRegion(const Problem& problem, const Orientation& o, i
       const Box fp{x, y, z, o.sx, o.sy, o.sz};
       FindSupports(fp, s.supports);
       int64_t contact = 0;
-      bool e_left = false, e_right = false, e_front = false, e_back = false;
-      bool q[4] = {false, false, false, false};  // (-,-) (+,-) (-,+) (+,+)
-      const double cx = x + o.sx / 2.0, cy = y + o.sy / 2.0;
-      const double mx = p.com_margin_fraction * o.sx, my = p.com_margin_fraction * o.sy;
-      int base_supports = 0;
-      bool load_ok = true;
       for (const Support& sup : s.supports) contact += sup.area_mm2;
       if (contact == 0) continue;
+      bool e_left = false, e_right = false, e_front = false, e_back = false;
+      int base_supports = 0;
+      bool load_ok = true;
       for (const Support& sup : s.supports) {
-        Box c = fp;  // the contact rectangle
+        const Box c = ContactRect(fp, sup);
         if (sup.index != FeatureMaps::kDeck) {
-          const Box& b = boxes_[sup.index].box;
-          c.x = std::max(fp.x, b.x);
-          c.y = std::max(fp.y, b.y);
-          c.size_x = std::min(fp.max_x(), b.max_x()) - c.x;
-          c.size_y = std::min(fp.max_y(), b.max_y()) - c.y;
           const double share = static_cast<double>(ct.weight_g) * sup.area_mm2 / contact;
           if (share > boxes_[sup.index].capacity_g + 1e-6) load_ok = false;
         }
@@ -262,18 +261,12 @@ void PalletState::EvaluateRegion(const Problem& problem, const Orientation& o, i
         e_right |= c.max_x() == fp.max_x();
         e_front |= c.y == fp.y;
         e_back |= c.max_y() == fp.max_y();
-        const bool lo_x = c.x <= cx - mx, hi_x = c.max_x() >= cx + mx;
-        const bool lo_y = c.y <= cy - my, hi_y = c.max_y() >= cy + my;
-        q[0] |= lo_x && lo_y;
-        q[1] |= hi_x && lo_y;
-        q[2] |= lo_x && hi_y;
-        q[3] |= hi_x && hi_y;
         if (sup.area_mm2 >= p.base_support_min_fraction * base_area) ++base_supports;
       }
       if (!load_ok) continue;
       if (contact < p.min_base_support_fraction * base_area) continue;
       if (!((e_left && e_right) || (e_front && e_back))) continue;  // two opposite edges
-      if (!(q[0] && q[1] && q[2] && q[3])) continue;                // centre of mass over support
+      if (!CentreOverSupport(problem, fp, s.supports, x + o.sx / 2.0, y + o.sy / 2.0)) continue;
 
       // A side at the pallet bounds touches over its whole face.
       const int64_t x_face = o.sy * o.sz, y_face = o.sx * o.sz;
@@ -357,6 +350,19 @@ void PalletState::UpdateDropMaps(const Problem& problem, const Box* changed) {
   }
 }
 
+Drop PalletState::MakeDrop(const Problem& problem, int orientation, const Candidate& c) const {
+  const Orientation& o = problem.orientations[orientation];
+  const int64_t r = maps_.resolution();
+  Drop d;
+  d.orientation = orientation;
+  d.type = o.type;
+  d.box = Box{c.i * r, c.j * r, c.z, o.sx, o.sy, o.sz};
+  FindSupports(d.box, d.supports);
+  d.criteria = c.criteria;
+  d.local_score = c.score;
+  return d;
+}
+
 void PalletState::FindDrops(const Problem& problem, int orientation, int k_local, Scratch& s,
                             std::vector<Drop>& out) const {
   const Orientation& o = problem.orientations[orientation];
@@ -370,6 +376,7 @@ void PalletState::FindDrops(const Problem& problem, int orientation, int k_local
   const int half_x = std::max<int>(1, static_cast<int>(o.sx / r / 2));
   const int half_y = std::max<int>(1, static_cast<int>(o.sy / r / 2));
   std::vector<std::pair<int, int>> chosen;
+  std::vector<Box> placed;  // for the drop filter, built on first use
   for (const Candidate& c : s.candidates) {
     if (static_cast<int>(chosen.size()) >= k_local) break;
     // Suppression: nothing within half a box of a chosen drop.
@@ -377,20 +384,13 @@ void PalletState::FindDrops(const Problem& problem, int orientation, int k_local
       return std::abs(ch.first - c.i) < half_x && std::abs(ch.second - c.j) < half_y;
     });
     if (near) continue;
-    Drop d;
-    d.orientation = orientation;
-    d.type = o.type;
-    d.box = Box{static_cast<int64_t>(c.i) * r, static_cast<int64_t>(c.j) * r, c.z, o.sx, o.sy, o.sz};
-    FindSupports(d.box, d.supports);
+    Drop d = MakeDrop(problem, orientation, c);
     if (problem.params.drop_filter) {
-      std::vector<Box> placed;
-      placed.reserve(boxes_.size());
-      for (const PlacedBox& b : boxes_) placed.push_back(b.box);
+      if (placed.empty() && !boxes_.empty())
+        for (const PlacedBox& b : boxes_) placed.push_back(b.box);
       if (!problem.params.drop_filter(placed, d.box)) continue;
     }
     if (!LoadFits(problem, ct.weight_g, d.box, d.supports)) continue;
-    d.criteria = c.criteria;
-    d.local_score = c.score;
     chosen.emplace_back(c.i, c.j);
     out.push_back(std::move(d));
   }
@@ -405,14 +405,8 @@ std::optional<Drop> PalletState::DropAt(const Problem& problem, int orientation,
   ReadDropMap(problem, orientation, s.candidates);
   for (const Candidate& c : s.candidates) {
     if (c.i != x / r || c.j != y / r) continue;
-    Drop d;
-    d.orientation = orientation;
-    d.type = o.type;
-    d.box = Box{x, y, c.z, o.sx, o.sy, o.sz};
-    FindSupports(d.box, d.supports);
+    Drop d = MakeDrop(problem, orientation, c);
     if (!LoadFits(problem, ct.weight_g, d.box, d.supports)) return std::nullopt;
-    d.criteria = c.criteria;
-    d.local_score = c.score;
     return d;
   }
   return std::nullopt;

@@ -170,8 +170,17 @@ class PalletState {
   template <typename Fn>
   bool ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
                             const std::vector<Support>& supports, Fn&& fn) const;
-  // Whether box k, with its centre of mass at (cx, cy) (mm), stands on its
-  // supports with the margin: contact in all four quadrants around it.
+  // The drop of candidate `c` of the map of `orientation`, with its supports.
+  Drop MakeDrop(const Problem& problem, int orientation, const Candidate& c) const;
+  // The rectangle over which `upper` rests on support `s` (its whole base on
+  // the deck).
+  Box ContactRect(const Box& upper, const Support& s) const;
+  // Whether `box`, with its centre of mass at (cx, cy) (mm), stands on
+  // `supports` with the margin of the params: contact in all four quadrants
+  // around the centre, com_margin_fraction of the side away from it.
+  bool CentreOverSupport(const Problem& problem, const Box& box,
+                         const std::vector<Support>& supports, double cx, double cy) const;
+  // CentreOverSupport for placed box k (always true on the deck).
   bool Balanced(const Problem& problem, int32_t k, double cx, double cy) const;
 
   FeatureMaps maps_;
