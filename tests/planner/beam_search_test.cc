@@ -15,14 +15,11 @@ struct SubsetScheme {
   using Child = int;  // the element added
   std::vector<double> weights;
   int max_size;
-  int expanded_children = 0;
-  std::vector<uint32_t> seen_in_beams;
 
   void Expand(const State& s, std::vector<Child>& out) {
     if (__builtin_popcount(s.bits) >= max_size) return;
     for (int e = 0; e < static_cast<int>(weights.size()); ++e)
       if (!(s.bits & (1u << e))) out.push_back(e);
-    expanded_children += static_cast<int>(out.size());
   }
   double Score(const State& s, const Child& c) { return s.value + weights[c]; }
   uint64_t Key(const State& s, const Child& c) { return s.bits | (1u << c); }
