@@ -748,7 +748,10 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
   sim.SetGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
   SettleOutcome o = sim.Settle(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt),
                                /*end_on_move=*/true);
-  if (o.stopped) return DirectionEnd::kStopped;
+  if (o.stopped) {
+    result->reason = "stopped while settling before the ramp";
+    return DirectionEnd::kStopped;
+  }
   if (o.blown_up || o.first_mover >= 0) {
     result->reason = o.blown_up ? o.blowup_reason
                                 : "while settling before the ramp: " +
@@ -763,12 +766,17 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
   if (ramp.empty() || ramp.back() < p.transport_max_g - 1e-9) ramp.push_back(p.transport_max_g);
   result->reason = absl::StrFormat("held the maximum, %g g", p.transport_max_g);
   for (double level : ramp) {
+    if (p.on_transport_level) p.on_transport_level(result->direction, level);
     sim.SetGravity(btVector3(static_cast<btScalar>(dx * level * kGravity),
                              static_cast<btScalar>(dy * level * kGravity),
                              static_cast<btScalar>(-kGravity)));
     o = sim.Settle(StepsFor(p.transport_min_hold_s, dt), StepsFor(p.transport_hold_s, dt),
                    /*end_on_move=*/true);
-    if (o.stopped) return DirectionEnd::kStopped;
+    if (o.stopped) {
+      result->reason = absl::StrFormat("stopped at %g g, before the level was held", level);
+      *simulated_s += (sim.steps() - first_step) * dt;
+      return DirectionEnd::kStopped;
+    }
     if (o.blown_up || o.first_mover >= 0) {
       result->reason = absl::StrFormat(
           "at %g g: %s", level,
@@ -907,7 +915,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
       int dx, dy;
     } kDirections[] = {{"+x", 1, 0}, {"-x", -1, 0}, {"+y", 0, 1}, {"-y", 0, -1}};
     const Simulation::Snapshot settled = sim.Save();
-    std::string blown_up_in;
+    std::string blown_up_in, stopped_in;
     for (const auto& d : kDirections) {
       TransportResult t;
       t.direction = d.name;
@@ -915,11 +923,20 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
         t.reason = "not run: the load is UNSTABLE";
       } else if (!blown_up_in.empty()) {
         t.reason = "not run: the simulation blew up in direction " + blown_up_in;
+      } else if (!stopped_in.empty()) {
+        t.reason = absl::StrFormat("not run: the replay was stopped (%s) in direction %s",
+                                   StopReasonName(report.stopped), stopped_in);
       } else {
         const DirectionEnd end = TransportDirection(sim, in, p, dt, settled, d.dx, d.dy, &t,
                                                     &report.transport_simulated_s);
-        if (end == DirectionEnd::kStopped) return not_run();
         if (end == DirectionEnd::kBlownUp) blown_up_in = d.name;
+        if (end == DirectionEnd::kStopped) {
+          // The build's verdict stands; what the test measured is kept.
+          stopped_in = d.name;
+          report.stopped = stop.Poll();
+          if (report.stopped == StopReason::kNone) report.stopped = StopReason::kCancelled;
+          t.reason = absl::StrFormat("%s (%s)", t.reason, StopReasonName(report.stopped));
+        }
       }
       report.transport.push_back(std::move(t));
     }

@@ -111,6 +111,9 @@ struct ReplayParams {
   // after each box has settled, with (boxes built so far, boxes in all).
   // Must be cheap. Empty = none.
   std::function<void(int done, int total)> on_box;
+  // Progress of the transport test, likewise: called as each level of a
+  // direction begins, with the direction ("+x" ...) and the level (g).
+  std::function<void(const std::string& direction, double level_g)> on_transport_level;
 };
 
 // Checks the parameters: INVALID_ARGUMENT naming the field ("params.friction:
@@ -161,7 +164,12 @@ struct StabilityReport {
   // settled under plain gravity, so directions do not influence one another;
   // an UNSTABLE load gets held_g = 0 in every direction.
   std::vector<TransportResult> transport;
-  StopReason stopped = StopReason::kNone;  // replay interrupted: verdict NOT_RUN
+  // Set when a stop request interrupted the replay. During the build or the
+  // final settle the verdict is then NOT_RUN. During the transport test the
+  // build's verdict stands: the directions finished keep their results, the
+  // one interrupted reports the level it held so far (a lower bound) and the
+  // rest say they were not run.
+  StopReason stopped = StopReason::kNone;
 };
 
 // A generic scene: static bodies (deck, bin walls) and dynamic boxes added one

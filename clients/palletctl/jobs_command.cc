@@ -56,7 +56,8 @@ nlohmann::json JobJson(const google::protobuf::Message& m) {
   return nlohmann::json::parse(ToJson(m, /*pretty=*/false), nullptr, false);
 }
 
-// "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234"
+// "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234", later
+// "VERIFYING ... replayed 40/40 transport -x 0.25 g"
 std::string ProgressText(const v1::JobProgress& p) {
   std::ostringstream out;
   out << (p.phase().empty() ? "-" : p.phase());
@@ -64,6 +65,11 @@ std::string ProgressText(const v1::JobProgress& p) {
   if (p.runs_total() > 0) out << " runs " << p.runs_done() << "/" << p.runs_total();
   if (p.boxes_total() > 0) out << " boxes " << p.boxes_placed() << "/" << p.boxes_total();
   if (p.best_score() > 0) out << " best " << std::fixed << std::setprecision(3) << p.best_score();
+  if (p.replay_total() > 0) out << " replayed " << p.replay_done() << "/" << p.replay_total();
+  if (!p.transport_direction().empty()) {
+    out << " transport " << p.transport_direction() << " " << std::fixed << std::setprecision(2)
+        << p.transport_g() << " g";
+  }
   return out.str();
 }
 

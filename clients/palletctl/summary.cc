@@ -64,6 +64,9 @@ void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
     for (const v1::TransportResult& t : v.transport()) {
       out << " " << t.direction() << " " << Fmt("%.2f", t.held_g()) << " g";
     }
+    if (v.verdict() != v1::NOT_RUN && v.stopped() != v1::STOP_NONE) {
+      out << " (cut short: " << StopName(v.stopped()) << ")";
+    }
     out << "\n";
   }
 }

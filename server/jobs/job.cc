@@ -46,6 +46,8 @@ std::string ProgressToJson(const JobProgress& p) {
   put("runs_total", p.runs_total);
   put("replay_done", p.replay_done);
   put("replay_total", p.replay_total);
+  if (!p.transport_direction.empty()) j["transport_direction"] = p.transport_direction;
+  put("transport_g", p.transport_g);
   return j.is_null() ? "{}" : j.dump();
 }
 
@@ -67,6 +69,9 @@ JobProgress ProgressFromJson(std::string_view text) {
   get("runs_total", p.runs_total);
   get("replay_done", p.replay_done);
   get("replay_total", p.replay_total);
+  if (auto it = j.find("transport_direction"); it != j.end() && it->is_string())
+    p.transport_direction = *it;
+  get("transport_g", p.transport_g);
   return p;
 }
 

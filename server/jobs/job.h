@@ -54,6 +54,8 @@ struct JobProgress {
   int runs_total = 0;
   int replay_done = 0;    // boxes replayed so far in the physics check
   int replay_total = 0;
+  std::string transport_direction;  // transport test: direction running
+  double transport_g = 0;           // and its level (g)
 
   friend bool operator==(const JobProgress&, const JobProgress&) = default;
 };

@@ -1,6 +1,13 @@
+# palletctl_summary_test: the human summaries, on hand-made messages.
 # palletctl end to end: each test runs the palletctl binary against a palletd
 # started on 127.0.0.1 port 0 (tests/clients/python/ is the service
 # engineer's external Python client test).
+if(TARGET palletctl_lib)
+  add_executable(palletctl_summary_test summary_test.cc)
+  target_link_libraries(palletctl_summary_test PRIVATE palletplan::palletctl_lib GTest::gtest_main)
+  gtest_discover_tests(palletctl_summary_test DISCOVERY_TIMEOUT 30)
+endif()
+
 if(TARGET palletctl AND TARGET palletd)
   add_executable(palletctl_e2e_test palletctl_e2e_test.cc subprocess.cc)
   target_link_libraries(palletctl_e2e_test PRIVATE

@@ -49,6 +49,8 @@ v1::JobProgress ToProto(const JobProgress& p) {
   out.set_runs_total(p.runs_total);
   out.set_replay_done(p.replay_done);
   out.set_replay_total(p.replay_total);
+  out.set_transport_direction(p.transport_direction);
+  out.set_transport_g(p.transport_g);
   return out;
 }
 

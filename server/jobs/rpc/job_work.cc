@@ -118,6 +118,13 @@ absl::StatusOr<std::string> RunPallet(const v1::PlanPalletRequest& request, cons
     jp.phase = "VERIFYING";
     jp.replay_done = done;
     jp.replay_total = total;
+    last = jp;
+    progress(jp);
+  };
+  in.options.pipeline.replay.on_transport_level = [&](const std::string& direction, double g) {
+    JobProgress jp = last;
+    jp.transport_direction = direction;
+    jp.transport_g = g;
     progress(jp);
   };
   ASSIGN_OR_RETURN(VerifiedPlan verified,

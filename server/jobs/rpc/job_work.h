@@ -28,7 +28,8 @@ absl::StatusOr<JobKind> ValidateJobRequest(const v1::JobRequest& request, const 
 // result bytes are a serialized v1::JobResult (the PlanPalletResponse of the
 // order, or the truss plan). Progress: STARTING, PLANNING (k, iteration,
 // boxes placed, best score, runs of the sweep), VERIFYING (sequence and
-// replay, after the sweep's last run), PLACING then VERIFYING (truss: the
+// replay, after the sweep's last run: boxes replayed, then the transport
+// test's direction and level), PLACING then VERIFYING (truss: the
 // placer, then the physics replay of every bin, as PlanTruss does). The stop
 // token ends planning with the best plan so far (kept as a partial result);
 // the request's options.time_limit_s also stops the planning, which then

@@ -491,6 +491,12 @@ TEST_F(SqliteJobStoreTest, ProgressIsPersisted) {
   p.runs_total = 5;
   ASSERT_TRUE(store->UpdateProgress(id, "w", 1, p).ok());
   EXPECT_EQ(store->Get(id, false)->progress, p);
+  p.phase = "VERIFYING";
+  p.replay_done = p.replay_total = 40;
+  p.transport_direction = "-y";
+  p.transport_g = 0.35;
+  ASSERT_TRUE(store->UpdateProgress(id, "w", 1, p).ok());
+  EXPECT_EQ(store->Get(id, false)->progress, p);
 }
 
 }  // namespace

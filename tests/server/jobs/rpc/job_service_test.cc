@@ -19,6 +19,7 @@
 #include "nlohmann/json.hpp"
 #include "palletplan/v1/jobs.grpc.pb.h"
 #include "server/jobs/rpc/job_proto.h"
+#include "server/jobs/rpc/job_work.h"
 #include "server/jobs/sqlite_job_store.h"
 #include "tests/server/jobs/rpc/small_order.h"
 #include "tests/server/jobs/test_util.h"
@@ -322,6 +323,30 @@ TEST_F(JobServiceTest, TrussJobReturnsReplayedBins) {
     EXPECT_FALSE(bin["parts"].empty());
     EXPECT_EQ(bin["verification"]["verdict"], "STABLE") << bin.dump();
   }
+}
+
+// The real work function, called directly (no throttle between it and the
+// sink): after the build's replay progress, the transport test reports each
+// direction and level, with the replay's counts kept.
+TEST(JobWorkTest, PalletJobReportsTheTransportTest) {
+  const WorkFn work = MakeJobWork(JobWorkEnv{});
+  Job job;
+  job.kind = JobKind::kPallet;
+  job.request = Submit(SmallOrder("transport")).job().SerializeAsString();
+  std::vector<JobProgress> seen;
+  auto result = work(job, StopToken{}, [&](const JobProgress& p) { seen.push_back(p); });
+  ASSERT_TRUE(result.ok()) << result.status();
+  std::vector<std::string> directions;
+  for (const JobProgress& p : seen) {
+    if (p.transport_direction.empty()) continue;
+    EXPECT_EQ(p.phase, "VERIFYING");
+    EXPECT_GT(p.transport_g, 0);
+    EXPECT_EQ(p.replay_done, p.replay_total);
+    EXPECT_GT(p.replay_total, 0);
+    if (directions.empty() || directions.back() != p.transport_direction)
+      directions.push_back(p.transport_direction);
+  }
+  EXPECT_EQ(directions, (std::vector<std::string>{"+x", "-x", "+y", "-y"}));
 }
 
 }  // namespace

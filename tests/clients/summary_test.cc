@@ -1,0 +1,41 @@
+// palletctl's human summary of a verification.
+#include "clients/palletctl/summary.h"
+
+#include <sstream>
+
+#include <gtest/gtest.h>
+
+namespace palletplan::palletctl {
+namespace {
+
+v1::Verification StableWithTransport() {
+  v1::Verification v;
+  v.set_verdict(v1::STABLE);
+  for (const char* d : {"+x", "-x", "+y", "-y"}) {
+    v1::TransportResult* t = v.add_transport();
+    t->set_direction(d);
+    t->set_held_g(0.25);
+  }
+  return v;
+}
+
+TEST(SummaryTest, TransportLineSaysWhenAStopCutTheTestShort) {
+  v1::Verification v = StableWithTransport();
+  v.set_stopped(v1::STOP_DEADLINE);
+  std::ostringstream out;
+  PrintVerificationSummary(out, v, v1::Plan{}, 1.0);
+  EXPECT_NE(out.str().find("transport held: +x 0.25 g -x 0.25 g +y 0.25 g -y 0.25 g (cut short: "
+                           "deadline / time limit)\n"),
+            std::string::npos)
+      << out.str();
+}
+
+TEST(SummaryTest, TransportLineOfAFinishedTestHasNoNote) {
+  std::ostringstream out;
+  PrintVerificationSummary(out, StableWithTransport(), v1::Plan{}, 1.0);
+  EXPECT_NE(out.str().find("-y 0.25 g\n"), std::string::npos) << out.str();
+  EXPECT_EQ(out.str().find("cut short"), std::string::npos) << out.str();
+}
+
+}  // namespace
+}  // namespace palletplan::palletctl
