@@ -189,10 +189,12 @@ int main(int argc, char** argv) {
     } else if (a == "--iterations" && i + 1 < argc) {
       params.solver_iterations = std::max(1, std::atoi(argv[++i]));
       params.heavy_load_solver_iterations = params.solver_iterations;
+    } else if (a == "--heavy-ratio" && i + 1 < argc) {
+      params.heavy_load_ratio = std::atof(argv[++i]);
     } else if (a == "--full") {
       params.freeze_settled = false;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--depth D] [--iterations I] [--only NAME] [PLAN.json ORDER.json]...\n");
+      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
       return 0;
     } else {
       files.push_back(a);
@@ -217,8 +219,8 @@ int main(int argc, char** argv) {
     if (want("brick-600")) Run("brick-600", GridPallet(600, 150, 100, 100, 8, 8, true, 2000), params, reps);
     physics::ReplayParams to045 = params;
     to045.transport_max_g = 0.45;
-    for (const auto& [name, g] : {std::pair{"case-under-20kg-2kg", 2000}, {"case-under-20kg-500g", 500},
-                                  {"case-under-20kg-50g", 50}}) {
+    for (const auto& [name, g] : {std::pair{"case-under-20kg-2kg", 2000}, {"case-under-20kg-1kg", 1000},
+                                  {"case-under-20kg-500g", 500}, {"case-under-20kg-50g", 50}}) {
       if (want(name)) Run(name, CaseUnderHeavyBox(g), to045, reps);
     }
   }

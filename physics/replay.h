@@ -40,7 +40,10 @@ struct ReplayParams {
   // time_step_s is automatic) a step of at most heavy_load_time_step_s: at
   // 1/240 s and 60 iterations set-s2 rnd04's 9-11 g sticks and plates under
   // tens of kg still tilted past 2 degrees; at 1/480 s they stay below 1.
-  double heavy_load_ratio = 100;
+  // Why 15: at 20 iterations a case under a box 20 times its mass already
+  // slides early in the transport test (0.40 g where statics say 0.45 g
+  // holds), at 10 times it does not (docs/BENCHMARKS.md, "Known limits").
+  double heavy_load_ratio = 15;
   int heavy_load_solver_iterations = 60;
   double heavy_load_time_step_s = 1.0 / 480;
   // Settling time after each box is added, and for the finished load. These

@@ -267,26 +267,32 @@ INSTANTIATE_TEST_SUITE_P(Statics, TippingTest,
                            return std::string(info.param.name);
                          });
 
-// A 2 kg case under a 20 kg box, on the deck. Statics: the pair slides at
+// A case under a 20 kg box, on the deck. Statics: the pair slides at
 // mu g = 0.5 g, tips about the deck at (w/2)/h = 150/200 = 0.75 g, and the
 // box tips off the case at 150/150 = 1 g, so every level up to 0.45 g holds
-// in every direction. The transport test runs in the built world and puts
-// the settled load back (poses and contacts) before each direction: a
-// direction must not start from what the one before did to the load.
-// (At larger mass ratios Bullet under-reports: a 0.5 kg case gives 0.25-
-// 0.35 g at 20 solver iterations, a 50 g one 0.15-0.25 g at 60; see
+// in every direction, whatever the case weighs. The transport test runs in
+// the built world and puts the settled load back (poses and contacts) before
+// each direction: a direction must not start from what the one before did
+// to the load. 2 kg (10 times lighter) replays with the default solver,
+// 0.5 kg (40 times) in heavy-load mode, where 20 iterations gave 0.25-0.35 g.
+// (At 400 times, a 50 g case, Bullet still under-reports: 0.15-0.25 g; see
 // docs/BENCHMARKS.md, "Known limits".)
 TEST(TransportTest, CaseUnderAHeavyBoxHoldsUntilThePairSlidesInEveryDirection) {
-  const Plan plan = MakePlan({P(1, "case", Box{400, 200, 0, 300, 300, 50}, 2.0),
-                              P(2, "heavy", Box{400, 200, 50, 300, 300, 300}, 20.0)});
-  ReplayParams p;
-  p.transport_max_g = 0.45;
-  auto report = Replay(plan, p);
-  ASSERT_TRUE(report.ok()) << report.status();
-  ASSERT_EQ(report->verdict, Verdict::kStable) << report->reason;
-  ASSERT_EQ(report->transport.size(), 4u);
-  for (const TransportResult& t : report->transport) {
-    EXPECT_NEAR(t.held_g, 0.45, 1e-9) << t.direction << ": " << t.reason;
+  for (double case_kg : {2.0, 0.5}) {
+    SCOPED_TRACE(case_kg);
+    const Plan plan = MakePlan({P(1, "case", Box{400, 200, 0, 300, 300, 50}, case_kg),
+                                P(2, "heavy", Box{400, 200, 50, 300, 300, 300}, 20.0)});
+    ReplayParams p;
+    p.transport_max_g = 0.45;
+    auto report = Replay(plan, p);
+    ASSERT_TRUE(report.ok()) << report.status();
+    ASSERT_EQ(report->verdict, Verdict::kStable) << report->reason;
+    EXPECT_EQ(report->solver_iterations,
+              case_kg < 1 ? p.heavy_load_solver_iterations : p.solver_iterations);
+    ASSERT_EQ(report->transport.size(), 4u);
+    for (const TransportResult& t : report->transport) {
+      EXPECT_NEAR(t.held_g, 0.45, 1e-9) << t.direction << ": " << t.reason;
+    }
   }
 }
 
