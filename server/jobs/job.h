@@ -55,7 +55,7 @@ struct JobProgress {
   int replay_done = 0;    // boxes replayed so far in the physics check
   int replay_total = 0;
   std::string transport_direction;  // transport test: direction running
-  double transport_g = 0;           // and its level (g)
+  double transport_g = 0;           // and the level being tried (g)
 
   friend bool operator==(const JobProgress&, const JobProgress&) = default;
 };
