@@ -29,6 +29,7 @@
 #include "server/jobs/rpc/job_service.h"
 #include "server/jobs/sqlite_job_store.h"
 #include "server/plan_files.h"
+#include "tests/server/jobs/rpc/small_order.h"
 
 namespace palletplan {
 namespace {
@@ -36,26 +37,10 @@ namespace {
 namespace v1 = palletplan::v1;
 using Clock = std::chrono::steady_clock;
 
+// The tests' 10-box order (2 case types), without their k_fixed: --k sets it.
 v1::PlanPalletRequest BuiltInOrder() {
-  v1::PlanPalletRequest r;
-  r.set_order_id("bench");
-  r.mutable_pallet()->set_length_mm(1200);
-  r.mutable_pallet()->set_width_mm(800);
-  r.mutable_pallet()->set_max_load_height_mm(1200);
-  auto* a = r.add_items();
-  a->set_sku("A");
-  a->set_length_mm(400);
-  a->set_width_mm(300);
-  a->set_height_mm(250);
-  a->set_weight_kg(8.5);
-  a->set_quantity(6);
-  auto* b = r.add_items();
-  b->set_sku("B");
-  b->set_length_mm(300);
-  b->set_width_mm(200);
-  b->set_height_mm(200);
-  b->set_weight_kg(4);
-  b->set_quantity(4);
+  v1::PlanPalletRequest r = jobs::testing::SmallOrder("bench");
+  r.clear_options();
   return r;
 }
 

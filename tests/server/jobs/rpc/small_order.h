@@ -1,5 +1,6 @@
-// The small valid order the JobService tests submit: 2 case types, 10 boxes,
-// one k (k_fixed 1), so a real job plans and replays in well under a second.
+// The small valid order the JobService tests and bench/jobs_bench submit: 2
+// case types, 10 boxes, one k (k_fixed 1), so a real job plans and replays in
+// well under a second.
 #pragma once
 
 #include <string>
