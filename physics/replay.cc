@@ -741,9 +741,8 @@ std::string MoverText(const Simulation& sim, const Input& in, int i, const Repla
 enum class DirectionEnd { kDone, kBlownUp, kStopped };
 DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayParams& p, double dt,
                                 const Simulation::Snapshot& settled, int dx, int dy,
-                                TransportResult* result, double* simulated_s) {
+                                TransportResult* result) {
   result->held_g = 0;
-  const int first_step = sim.steps();
   sim.Restore(settled);
   sim.SetGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
   SettleOutcome o = sim.Settle(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt),
@@ -756,7 +755,6 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
     result->reason = o.blown_up ? o.blowup_reason
                                 : "while settling before the ramp: " +
                                       MoverText(sim, in, o.first_mover, p, "its settled pose");
-    *simulated_s += (sim.steps() - first_step) * dt;
     return o.blown_up ? DirectionEnd::kBlownUp : DirectionEnd::kDone;
   }
   sim.ResetReference();
@@ -774,7 +772,6 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
                    /*end_on_move=*/true);
     if (o.stopped) {
       result->reason = absl::StrFormat("stopped at %g g, before the level was held", level);
-      *simulated_s += (sim.steps() - first_step) * dt;
       return DirectionEnd::kStopped;
     }
     if (o.blown_up || o.first_mover >= 0) {
@@ -786,7 +783,6 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
     }
     result->held_g = level;
   }
-  *simulated_s += (sim.steps() - first_step) * dt;
   return o.blown_up ? DirectionEnd::kBlownUp : DirectionEnd::kDone;
 }
 
@@ -831,14 +827,11 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
   auto wall = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
   };
-  // The report of a replay a stop request interrupted: verdict NOT_RUN.
-  auto not_run = [&] {
-    report.verdict = Verdict::kNotRun;
-    report.stopped = stop.Poll();
-    if (report.stopped == StopReason::kNone) report.stopped = StopReason::kCancelled;
-    report.transport.clear();
-    report.wall_s = wall();
-    return report;
+  // Why the replay was interrupted (a stop seen by a settle is a cancel when
+  // the token no longer says).
+  auto stop_reason = [&] {
+    const StopReason r = stop.Poll();
+    return r == StopReason::kNone ? StopReason::kCancelled : r;
   };
 
   Simulation sim(in, p, dt, stop);
@@ -905,7 +898,12 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
   }
   std::sort(report.boxes.begin(), report.boxes.end(),
             [](const BoxMotion& a, const BoxMotion& b) { return a.index < b.index; });
-  if (stopped) return not_run();
+  if (stopped) {  // during the build or the final settle
+    report.verdict = Verdict::kNotRun;
+    report.stopped = stop_reason();
+    report.wall_s = wall();
+    return report;
+  }
   report.verdict = (blown_up || report.first_moved_index >= 0) ? Verdict::kUnstable
                                                                : Verdict::kStable;
 
@@ -927,14 +925,14 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
         t.reason = absl::StrFormat("not run: the replay was stopped (%s) in direction %s",
                                    StopReasonName(report.stopped), stopped_in);
       } else {
-        const DirectionEnd end = TransportDirection(sim, in, p, dt, settled, d.dx, d.dy, &t,
-                                                    &report.transport_simulated_s);
+        const int first_step = sim.steps();
+        const DirectionEnd end = TransportDirection(sim, in, p, dt, settled, d.dx, d.dy, &t);
+        report.transport_simulated_s += (sim.steps() - first_step) * dt;
         if (end == DirectionEnd::kBlownUp) blown_up_in = d.name;
         if (end == DirectionEnd::kStopped) {
           // The build's verdict stands; what the test measured is kept.
           stopped_in = d.name;
-          report.stopped = stop.Poll();
-          if (report.stopped == StopReason::kNone) report.stopped = StopReason::kCancelled;
+          report.stopped = stop_reason();
           t.reason = absl::StrFormat("%s (%s)", t.reason, StopReasonName(report.stopped));
         }
       }
