@@ -141,6 +141,12 @@ int main(int argc, char** argv) {
   app.add_option("--density-bounds", b.density_bounds,
                  "what the global score's density is measured against: stack (default) or pallet")
       ->transform(CLI::CheckedTransformer(kBounds, CLI::ignore_case));
+  const std::map<std::string, LocalCandidates> kCandidates = {
+      {"per-state", LocalCandidates::kPerState}, {"per-map", LocalCandidates::kPerMap}};
+  app.add_option("--local-candidates", b.local_candidates,
+                 "children of a state: the k_local best drops of all maps (per-state, default) "
+                 "or k_local per map (per-map)")
+      ->transform(CLI::CheckedTransformer(kCandidates, CLI::ignore_case));
   app.add_option("--robot", robot, "ONE_SIDED, MULTI_SIDED or TOP_FRONT")->capture_default_str();
   app.add_flag("--robot-constraint", options.robot_constraint,
                "robot-packability as a hard constraint on drops");

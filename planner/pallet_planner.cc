@@ -18,8 +18,9 @@ using internal::Drop;
 using internal::PalletState;
 using internal::Problem;
 
-// The pallet scheme for the generic beam search: children are the k_local
-// best drops of every drop map (one per case type and orientation).
+// The pallet scheme for the generic beam search: every drop map (one per case
+// type and orientation) proposes its k_local best drops; the children are the
+// k_local best of them (LocalCandidates::kPerState) or all (kPerMap).
 class PalletScheme {
  public:
   using State = PalletState;
@@ -27,8 +28,18 @@ class PalletScheme {
   PalletScheme(const Problem& problem, int k_local) : problem_(problem), k_local_(k_local) {}
 
   void Expand(const State& s, std::vector<Child>& out) {
+    const size_t first = out.size();
     for (int o = 0; o < static_cast<int>(problem_.orientations.size()); ++o)
       s.FindDrops(problem_, o, k_local_, scratch_, out);
+    if (problem_.params.local_candidates != LocalCandidates::kPerState ||
+        out.size() - first <= static_cast<size_t>(k_local_))
+      return;
+    // The pool of every map's best drops, cut to the k_local best by
+    // LocalScore (ties: map order, so the result stays deterministic).
+    std::stable_sort(out.begin() + first, out.end(), [](const Child& a, const Child& b) {
+      return a.local_score > b.local_score;
+    });
+    out.resize(first + k_local_);
   }
   double Score(const State& parent, const Child& c) { return parent.GlobalScoreWith(problem_, c); }
   uint64_t Key(const State& parent, const Child& c) { return parent.HashWith(c); }

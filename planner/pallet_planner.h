@@ -2,8 +2,9 @@
 // for the Distributor's Pallet Packing Problem" (IROS 2010), §III.
 //
 // A global beam search over stack states (k_global), each state expanded by a
-// local search over drop maps (k_local best drops per case type and
-// orientation); the k sweep runs k = k_local = k_global = 1, 5, 10, ... up to
+// local search over drop maps (each case type and orientation proposes its
+// k_local best drops; the k_local best of them by LocalScore are the state's
+// children); the k sweep runs k = k_local = k_global = 1, 5, 10, ... up to
 // k_max and keeps the best plan by GlobalScore.
 //
 // Deterministic: the result depends only on the order and the params, never
@@ -32,6 +33,21 @@ enum class DensityBounds {
   kPallet,
 };
 
+// Which drops of the local search become children of a state.
+enum class LocalCandidates {
+  // The paper's §III-G: "we generate children for each state from the
+  // k_local candidate drops", "k_global x k_local child states": every drop
+  // map proposes its k_local best (§III-E), and the k_local best of that pool
+  // by LocalScore are the children. Only across maps does the volume
+  // criterion rank anything ("prefers the placement of large boxes at the
+  // bottom of the stack").
+  kPerState,
+  // Every map's k_local best are children (k_local per case type and
+  // orientation); the global score alone chooses the box type. Kept for
+  // comparison (docs/PLANNER.md).
+  kPerMap,
+};
+
 struct BeamSearchParams {
   // Grid of the pallet's top view, mm per cell (paper: 1 cm).
   int resolution_mm = 10;
@@ -45,6 +61,9 @@ struct BeamSearchParams {
   int k_step = 5;
   // When > 0, run only this k (k_local = k_global = k), no sweep.
   int k_fixed = 0;
+
+  // Which local drops become children (default: the paper's k_local per state).
+  LocalCandidates local_candidates = LocalCandidates::kPerState;
 
   // Weights of the five local criteria, §III-F (paper: all 1).
   double w_base_supports = 1.0;

@@ -57,16 +57,46 @@ TEST(PlanPallet, SameResultWhateverTheThreadCount) {
 }
 
 TEST(PlanPallet, EverythingFitsOnAnEasyOrder) {
-  // Four 600 x 400 x 300 cases on a Euro pallet. (Eight, for two layers,
-  // come out as six: GlobalScore's density against the stack's bounding box
-  // prefers a turned third box that blocks the layer; see docs/PLANNER.md.)
+  // Eight 600 x 400 x 300 cases on a Euro pallet: two layers' worth. (With
+  // LocalCandidates::kPerMap they come out as six: the global score's density
+  // against the stack's bounding box prefers a turned third case that blocks
+  // the layer; see docs/PLANNER.md.)
   testing::OrderMaker m(1200, 800, 1500);
-  m.Add("A", 600, 400, 300, 4, 10);
+  m.Add("A", 600, 400, 300, 8, 10);
   const Order order = m.Build();
   const Plan plan = PlanPallet(order, Small());
-  EXPECT_EQ(plan.metrics.boxes_stacked, 4);
+  EXPECT_EQ(plan.metrics.boxes_stacked, 8);
   EXPECT_TRUE(plan.unplaced.empty());
   EXPECT_TRUE(CheckPlan(order, plan).empty());
+}
+
+TEST(PlanPallet, TheLargestCasesGoDownFirst) {
+  // §III-F: "The volume criterion prefers the placement of large boxes at the
+  // bottom of the stack." It ranks drops of different case types, so it acts
+  // only because a state's children are the k_local best drops of all maps
+  // (§III-G). Four 400 mm cubes cover the 800 x 800 deck exactly; 64 cubes of
+  // 100 mm are left for the 100 mm above them.
+  testing::OrderMaker m(800, 800, 500);
+  m.Add("S", 100, 100, 100, 64, 1).Add("L", 400, 400, 400, 4, 10);
+  const Order order = m.Build();
+  BeamSearchParams p;
+  p.k_fixed = 1;  // greedy: the children's order alone decides
+  const Plan plan = PlanPallet(order, p);
+  EXPECT_TRUE(CheckPlan(order, plan).empty());
+  ASSERT_GE(plan.placements.size(), 4u);
+  for (int n = 0; n < 4; ++n) {
+    EXPECT_EQ(plan.placements[n].sku, "L") << n;
+    EXPECT_EQ(plan.placements[n].box.z, 0) << n;
+  }
+  // With every map's best drop a child, the global score chooses the type:
+  // small cubes beside the first large ones keep the stack's bounding box
+  // dense, and the last large cubes end up on them.
+  p.local_candidates = LocalCandidates::kPerMap;
+  const Plan per_map = PlanPallet(order, p);
+  EXPECT_TRUE(CheckPlan(order, per_map).empty());
+  int raised = 0;
+  for (const Placement& pl : per_map.placements) raised += pl.sku == "L" && pl.box.z > 0;
+  EXPECT_GT(raised, 0);
 }
 
 TEST(PlanPallet, PalletDensityBoundsFillTheDeckFirst) {

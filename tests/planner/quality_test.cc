@@ -1,6 +1,7 @@
 // Quality is tested, not only correctness: the planner on a small checked-in
 // set must not fall below the committed baseline (density, average box
-// support, boxes stacked), and every plan must pass the checker.
+// support, boxes stacked, volume utilisation of the pallet), and every plan
+// must pass the checker.
 #include <gtest/gtest.h>
 
 #include <fstream>
@@ -18,7 +19,16 @@ struct Baseline {
   int k_max;
   double min_density, min_support;
   int64_t min_stacked;
+  double min_utilisation;
 };
+
+// Box volume over the pallet's load space (deck x max load height).
+double Utilisation(const Plan& plan) {
+  double volume = 0;
+  for (const Placement& p : plan.placements) volume += static_cast<double>(p.box.volume());
+  return volume / (static_cast<double>(plan.pallet.length_mm) * plan.pallet.width_mm *
+                   plan.pallet.max_load_height_mm);
+}
 
 std::vector<Baseline> ReadBaseline() {
   std::ifstream in(std::string(PALLETPLAN_TEST_DATA) + "/planner/quality_baseline.csv");
@@ -39,6 +49,8 @@ std::vector<Baseline> ReadBaseline() {
     b.min_support = std::stod(field);
     std::getline(ss, field, ',');
     b.min_stacked = std::stoll(field);
+    std::getline(ss, field, ',');
+    b.min_utilisation = std::stod(field);
     rows.push_back(b);
   }
   return rows;
@@ -56,10 +68,12 @@ TEST(Quality, NotBelowTheCommittedBaseline) {
     EXPECT_GE(plan.metrics.stack_density, b.min_density);
     EXPECT_GE(plan.metrics.avg_box_support, b.min_support);
     EXPECT_GE(plan.metrics.boxes_stacked, b.min_stacked);
+    const double utilisation = Utilisation(plan);
+    EXPECT_GE(utilisation, b.min_utilisation);
     for (const std::string& e : CheckPlan(order, plan)) ADD_FAILURE() << e;
-    std::printf("quality %s k_max=%d stacked=%ld density=%.4f support=%.3f\n", b.file.c_str(),
-                b.k_max, plan.metrics.boxes_stacked, plan.metrics.stack_density,
-                plan.metrics.avg_box_support);
+    std::printf("quality %s k_max=%d stacked=%ld density=%.4f support=%.3f utilisation=%.4f\n",
+                b.file.c_str(), b.k_max, plan.metrics.boxes_stacked, plan.metrics.stack_density,
+                plan.metrics.avg_box_support, utilisation);
   }
 }
 
