@@ -267,6 +267,14 @@ absl::StatusOr<RequestOptions> FromProto(const v1::PlanOptions& o, const Pipelin
     default:
       return Invalid("", "options.density_bounds", "unknown density bounds", o.density_bounds());
   }
+  switch (o.local_candidates()) {
+    case v1::LOCAL_CANDIDATES_UNSPECIFIED:
+    case v1::LOCAL_CANDIDATES_PER_STATE: b.local_candidates = LocalCandidates::kPerState; break;
+    case v1::LOCAL_CANDIDATES_PER_MAP: b.local_candidates = LocalCandidates::kPerMap; break;
+    default:
+      return Invalid("", "options.local_candidates", "unknown local candidates",
+                     o.local_candidates());
+  }
   if (o.has_replay()) {
     ASSIGN_OR_RETURN(out.pipeline.replay, FromProto(o.replay(), out.pipeline.replay));
   }

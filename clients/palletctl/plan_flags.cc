@@ -152,6 +152,19 @@ void PlanFlags::AddTo(CLI::App* app) {
                                               : v1::DENSITY_BOUNDS_STACK);
   });
 
+  auto candidates = std::make_shared<std::string>();
+  CLI::Option* candidates_opt =
+      app->add_option("--local-candidates", *candidates,
+                      "children of a search state: per-state (default, the k best drops of "
+                      "all drop maps) or per-map (the k best of every drop map)")
+          ->check(CLI::IsMember({"per-state", "per-map"}))
+          ->group(kPlanner);
+  appliers_.push_back([candidates_opt, candidates](Opts* o) {
+    if (candidates_opt->count() == 0) return;
+    o->set_local_candidates(*candidates == "per-map" ? v1::LOCAL_CANDIDATES_PER_MAP
+                                                     : v1::LOCAL_CANDIDATES_PER_STATE);
+  });
+
   appliers_.push_back(BindBool<Opts>(
       app, "robot-constraint",
       "robot-packability for --robot as a hard constraint on drops (default: off)", kPlanner,

@@ -275,6 +275,8 @@ TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--robot", "octopus"}).exit_code, kUsage);
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--density-bounds", "sky"}).exit_code,
             kUsage);
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--local-candidates", "all"}).exit_code,
+            kUsage);
 }
 
 TEST(PalletctlNoServerTest, UnreachableServerExitsUnreachable) {

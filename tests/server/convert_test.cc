@@ -92,6 +92,7 @@ TEST(ConvertOptions, AbsentOptionsGiveTheDocumentedDefaults) {
   EXPECT_EQ(o->pipeline.beam.w_volume, defaults.w_volume);
   EXPECT_EQ(o->pipeline.beam.support_divisor, 2.5);
   EXPECT_EQ(o->pipeline.beam.density_bounds, DensityBounds::kStack);
+  EXPECT_EQ(o->pipeline.beam.local_candidates, LocalCandidates::kPerState);
   EXPECT_FALSE(o->pipeline.unstable_retries.empty());  // absent replan_unstable = on
   EXPECT_TRUE(o->pipeline.verify);  // absent verify = on
   EXPECT_FALSE(o->time_limit.has_value());
@@ -112,6 +113,7 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   p.set_robot_model(v1::ROBOT_MULTI_SIDED);
   p.set_robot_constraint(true);
   p.set_density_bounds(v1::DENSITY_BOUNDS_PALLET);
+  p.set_local_candidates(v1::LOCAL_CANDIDATES_PER_MAP);
   p.set_replan_unstable(false);
   absl::StatusOr<RequestOptions> o = FromProto(p);
   ASSERT_TRUE(o.ok()) << o.status();
@@ -128,6 +130,7 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   EXPECT_EQ(o->pipeline.robot, RobotModel::kMultiSided);
   EXPECT_TRUE(o->pipeline.robot_constraint);
   EXPECT_EQ(o->pipeline.beam.density_bounds, DensityBounds::kPallet);
+  EXPECT_EQ(o->pipeline.beam.local_candidates, LocalCandidates::kPerMap);
   EXPECT_TRUE(o->pipeline.unstable_retries.empty());
 }
 
@@ -161,6 +164,10 @@ TEST(ConvertOptions, BadRealOptionsNameTheField) {
        "options.robot_model"},
       {[](v1::PlanOptions* p) { p->set_density_bounds(static_cast<v1::DensityBounds>(7)); },
        "options.density_bounds"},
+      {[](v1::PlanOptions* p) {
+         p->set_local_candidates(static_cast<v1::LocalCandidates>(5));
+       },
+       "options.local_candidates"},
   };
   for (const Case& c : cases) {
     v1::PlanOptions p;
