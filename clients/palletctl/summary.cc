@@ -100,7 +100,15 @@ void PrintPlanSummary(std::ostream& out, const v1::Plan& plan, double call_s) {
   }
   out << "loading order:  " << RobotName(plan.robot_model()) << " robot: "
       << (plan.robot_packable() ? "packable in seq order" : "NOT robot-packable");
-  if (!plan.sequence_note().empty()) out << " (" << plan.sequence_note() << ")";
+  // The sequencer's note on an unpackable plan says so itself ("not
+  // robot-packable (ONE_SIDED): ..."): it goes on a line of its own.
+  if (!plan.sequence_note().empty()) {
+    if (plan.robot_packable()) {
+      out << " (" << plan.sequence_note() << ")";
+    } else {
+      out << "\n  why:          " << plan.sequence_note();
+    }
+  }
   out << "\n";
   PrintVerificationLines(out, plan.verification(), plan);
   out << "runtime:        planning " << Fmt("%.2f", m.runtime_s()) << " s (best k "

@@ -37,5 +37,18 @@ TEST(SummaryTest, TransportLineOfAFinishedTestHasNoNote) {
   EXPECT_EQ(out.str().find("cut short"), std::string::npos) << out.str();
 }
 
+TEST(SummaryTest, AnUnpackablePlanGivesTheSequencersNoteOnItsOwnLine) {
+  v1::Plan plan;
+  plan.set_robot_model(v1::ROBOT_ONE_SIDED);
+  plan.set_robot_packable(false);
+  plan.set_sequence_note("not robot-packable (ONE_SIDED): 2 boxes block each other");
+  std::ostringstream out;
+  PrintPlanSummary(out, plan, 1.0);
+  EXPECT_NE(out.str().find("robot: NOT robot-packable\n  why:          not robot-packable "
+                           "(ONE_SIDED): 2 boxes block each other\n"),
+            std::string::npos)
+      << out.str();
+}
+
 }  // namespace
 }  // namespace palletplan::palletctl
