@@ -147,6 +147,11 @@ int main(int argc, char** argv) {
                  "children of a state: the k_local best drops of all maps (per-state, default) "
                  "or k_local per map (per-map)")
       ->transform(CLI::CheckedTransformer(kCandidates, CLI::ignore_case));
+  const std::map<std::string, SweepChoice> kChoices = {{"score", SweepChoice::kGlobalScore},
+                                                       {"volume", SweepChoice::kVolume}};
+  app.add_option("--sweep-choice", b.sweep_choice,
+                 "run of the k sweep returned: score (best GlobalScore, default) or volume")
+      ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
   app.add_option("--robot", robot, "ONE_SIDED, MULTI_SIDED or TOP_FRONT")->capture_default_str();
   app.add_flag("--robot-constraint", options.robot_constraint,
                "robot-packability as a hard constraint on drops");

@@ -181,12 +181,19 @@ Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToke
   worker();
   for (std::thread& t : pool) t.join();
 
-  // Best finished run by GlobalScore (ties: smaller k). When the sweep was
-  // stopped and no run finished, the partial run with the most boxes.
+  // Best finished run by GlobalScore, or by volume then GlobalScore (ties:
+  // smaller k). When the sweep was stopped and no run finished, the partial
+  // run with the most boxes.
+  const bool by_volume = problem.params.sweep_choice == SweepChoice::kVolume;
+  auto better = [by_volume](const RunResult& a, const RunResult& b) {
+    if (by_volume && a.state->volume() != b.state->volume())
+      return a.state->volume() > b.state->volume();
+    return a.score > b.score;
+  };
   const RunResult* best = nullptr;
   for (const RunResult& r : runs) {
     if (!r.state || r.stopped != StopReason::kNone) continue;
-    if (!best || r.score > best->score) best = &r;
+    if (!best || better(r, *best)) best = &r;
   }
   StopReason stopped = StopReason::kNone;
   if (!best) {

@@ -48,6 +48,15 @@ enum class LocalCandidates {
   kPerMap,
 };
 
+// Which run of the k sweep is the result (§III-I: "select the best result").
+enum class SweepChoice {
+  // The best GlobalScore, eq. (1): the search's own measure (the default).
+  kGlobalScore,
+  // The most box volume on the pallet (ties: the better GlobalScore). More
+  // goods per pallet, usually with less support (docs/PLANNER.md).
+  kVolume,
+};
+
 struct BeamSearchParams {
   // Grid of the pallet's top view, mm per cell (paper: 1 cm).
   int resolution_mm = 10;
@@ -61,6 +70,8 @@ struct BeamSearchParams {
   int k_step = 5;
   // When > 0, run only this k (k_local = k_global = k), no sweep.
   int k_fixed = 0;
+  // Which finished run of the sweep is returned (default: best GlobalScore).
+  SweepChoice sweep_choice = SweepChoice::kGlobalScore;
 
   // Which local drops become children (default: the paper's k_local per state).
   LocalCandidates local_candidates = LocalCandidates::kPerState;

@@ -130,6 +130,7 @@ class PalletState {
   const FeatureMaps& maps() const { return maps_; }
   uint64_t hash() const { return hash_; }
   int64_t total_weight_g() const { return total_weight_g_; }
+  int64_t volume() const { return volume_; }  // of the boxes placed, mm³
   // The weight map of §III-B: weight that may still be added in cell (i, j)
   // (the capacity of the topmost box there, or of the deck).
   double WeightMap(int i, int j) const;

@@ -275,6 +275,13 @@ absl::StatusOr<RequestOptions> FromProto(const v1::PlanOptions& o, const Pipelin
       return Invalid("", "options.local_candidates", "unknown local candidates",
                      o.local_candidates());
   }
+  switch (o.sweep_choice()) {
+    case v1::SWEEP_CHOICE_UNSPECIFIED:
+    case v1::SWEEP_CHOICE_GLOBAL_SCORE: b.sweep_choice = SweepChoice::kGlobalScore; break;
+    case v1::SWEEP_CHOICE_VOLUME: b.sweep_choice = SweepChoice::kVolume; break;
+    default:
+      return Invalid("", "options.sweep_choice", "unknown sweep choice", o.sweep_choice());
+  }
   if (o.has_replay()) {
     ASSIGN_OR_RETURN(out.pipeline.replay, FromProto(o.replay(), out.pipeline.replay));
   }

@@ -165,6 +165,19 @@ void PlanFlags::AddTo(CLI::App* app) {
                                                      : v1::LOCAL_CANDIDATES_PER_STATE);
   });
 
+  auto choice = std::make_shared<std::string>();
+  CLI::Option* choice_opt =
+      app->add_option("--sweep-choice", *choice,
+                      "which run of the k sweep is the plan: score (default, the best global "
+                      "score) or volume (the most box volume)")
+          ->check(CLI::IsMember({"score", "volume"}))
+          ->group(kPlanner);
+  appliers_.push_back([choice_opt, choice](Opts* o) {
+    if (choice_opt->count() == 0) return;
+    o->set_sweep_choice(*choice == "volume" ? v1::SWEEP_CHOICE_VOLUME
+                                            : v1::SWEEP_CHOICE_GLOBAL_SCORE);
+  });
+
   appliers_.push_back(BindBool<Opts>(
       app, "robot-constraint",
       "robot-packability for --robot as a hard constraint on drops (default: off)", kPlanner,

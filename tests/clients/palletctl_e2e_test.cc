@@ -277,6 +277,8 @@ TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
             kUsage);
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--local-candidates", "all"}).exit_code,
             kUsage);
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--sweep-choice", "luck"}).exit_code,
+            kUsage);
 }
 
 TEST(PalletctlNoServerTest, UnreachableServerExitsUnreachable) {

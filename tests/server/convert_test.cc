@@ -93,6 +93,7 @@ TEST(ConvertOptions, AbsentOptionsGiveTheDocumentedDefaults) {
   EXPECT_EQ(o->pipeline.beam.support_divisor, 2.5);
   EXPECT_EQ(o->pipeline.beam.density_bounds, DensityBounds::kStack);
   EXPECT_EQ(o->pipeline.beam.local_candidates, LocalCandidates::kPerState);
+  EXPECT_EQ(o->pipeline.beam.sweep_choice, SweepChoice::kGlobalScore);
   EXPECT_FALSE(o->pipeline.unstable_retries.empty());  // absent replan_unstable = on
   EXPECT_TRUE(o->pipeline.verify);  // absent verify = on
   EXPECT_FALSE(o->time_limit.has_value());
@@ -114,6 +115,7 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   p.set_robot_constraint(true);
   p.set_density_bounds(v1::DENSITY_BOUNDS_PALLET);
   p.set_local_candidates(v1::LOCAL_CANDIDATES_PER_MAP);
+  p.set_sweep_choice(v1::SWEEP_CHOICE_VOLUME);
   p.set_replan_unstable(false);
   absl::StatusOr<RequestOptions> o = FromProto(p);
   ASSERT_TRUE(o.ok()) << o.status();
@@ -131,6 +133,7 @@ TEST(ConvertOptions, GivenValuesOverrideAndIntegersAreClipped) {
   EXPECT_TRUE(o->pipeline.robot_constraint);
   EXPECT_EQ(o->pipeline.beam.density_bounds, DensityBounds::kPallet);
   EXPECT_EQ(o->pipeline.beam.local_candidates, LocalCandidates::kPerMap);
+  EXPECT_EQ(o->pipeline.beam.sweep_choice, SweepChoice::kVolume);
   EXPECT_TRUE(o->pipeline.unstable_retries.empty());
 }
 
@@ -168,6 +171,8 @@ TEST(ConvertOptions, BadRealOptionsNameTheField) {
          p->set_local_candidates(static_cast<v1::LocalCandidates>(5));
        },
        "options.local_candidates"},
+      {[](v1::PlanOptions* p) { p->set_sweep_choice(static_cast<v1::SweepChoice>(3)); },
+       "options.sweep_choice"},
   };
   for (const Case& c : cases) {
     v1::PlanOptions p;
