@@ -221,10 +221,12 @@ int Main(int argc, char** argv) {
   std::printf("server %s%s, %d clients, %.0f s, %zu orders (%d boxes in all)\n",
               server.c_str(), palletd.port() ? " (started by load_bench)" : "", clients,
               duration_s, orders.size(), boxes_in_orders);
-  std::printf("planner options: k_max=%d (sweep k = 1, 6, ... step 5), verify=%s, "
+  std::string ks = "1";  // the planner's sweep: 1, then multiples of the step 5
+  for (int k = 5; k <= k_max; k += 5) ks += ", " + std::to_string(k);
+  std::printf("planner options: k_max=%d (sweep k = %s), verify=%s, "
               "transport_test=%s, other options default; deadline %.0f s per call, "
               "%d ms back-off after RESOURCE_EXHAUSTED\n",
-              k_max, verify ? "on" : "off", transport_test ? "on" : "off", deadline_s,
+              k_max, ks.c_str(), verify ? "on" : "off", transport_test ? "on" : "off", deadline_s,
               backoff_ms);
   std::fflush(stdout);
 
