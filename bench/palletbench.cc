@@ -30,6 +30,7 @@
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
 #include "bench/truss_run.h"
+#include "planner/metrics.h"
 #include "planner/order.h"
 #include "planner/plan_checker.h"
 #include "planner/sequence/loading_sequence.h"
@@ -63,10 +64,7 @@ std::string RunOrder(const std::string& path, const std::string& out_dir,
   if (absl::Status s = WritePlanFile(out, plan, report); !s.ok())
     return absl::StrFormat("%s,ERROR,%s", name, s.ToString());
   const PlanMetrics& m = plan.metrics;
-  double volume = 0;
-  for (const Placement& p : plan.placements) volume += static_cast<double>(p.box.volume());
-  const double utilisation = volume / (static_cast<double>(plan.pallet.length_mm) *
-                                       plan.pallet.width_mm * plan.pallet.max_load_height_mm);
+  const double utilisation = Utilisation(plan);
   return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f,%d,%.3f", name,
                          m.boxes_ordered, m.boxes_stacked, m.stack_density, m.avg_box_support,
                          m.avg_face_contacts, m.runtime_s, physics::VerdictName(report.verdict),

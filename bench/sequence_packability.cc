@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "nlohmann/json.hpp"
+#include "planner/metrics.h"
 #include "planner/order.h"
 #include "planner/pallet_planner.h"
 #include "planner/plan.h"
@@ -70,14 +71,6 @@ std::vector<Box> Boxes(const Plan& plan) {
   return boxes;
 }
 
-// Volume of the boxes over the pallet's load volume (length x width x max
-// height): unlike stack density, it falls when fewer boxes are stacked.
-double Utilisation(const Plan& plan) {
-  double v = 0;
-  for (const Placement& p : plan.placements) v += static_cast<double>(p.box.volume());
-  return v / (static_cast<double>(plan.pallet.length_mm) * plan.pallet.width_mm *
-              plan.pallet.max_load_height_mm);
-}
 
 bool Packable(const Plan& plan, RobotModel robot) {
   return std::holds_alternative<sequence::LoadingSequence>(sequence::Sequence(Boxes(plan), robot));

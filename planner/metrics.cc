@@ -43,4 +43,11 @@ PlanMetrics ComputeMetrics(const std::vector<Box>& boxes, int64_t boxes_ordered)
   return m;
 }
 
+double Utilisation(const Plan& plan) {
+  double volume = 0;
+  for (const Placement& p : plan.placements) volume += static_cast<double>(p.box.volume());
+  return volume / (static_cast<double>(plan.pallet.length_mm) * plan.pallet.width_mm *
+                   plan.pallet.max_load_height_mm);
+}
+
 }  // namespace palletplan

@@ -15,4 +15,9 @@ namespace palletplan {
 // positive area on any face). runtime_s is left 0.
 PlanMetrics ComputeMetrics(const std::vector<Box>& boxes, int64_t boxes_ordered);
 
+// Volume utilisation: the placed boxes' volume over the pallet's load space
+// (length x width x max load height). Unlike stack density it falls when
+// fewer boxes are stacked.
+double Utilisation(const Plan& plan);
+
 }  // namespace palletplan

@@ -119,12 +119,6 @@ TEST(PlanPallet, PalletDensityBoundsFillTheDeckFirst) {
   }
 }
 
-double BoxVolume(const Plan& plan) {
-  double v = 0;
-  for (const Placement& p : plan.placements) v += static_cast<double>(p.box.volume());
-  return v;
-}
-
 TEST(PlanPallet, SweepChoiceVolumeKeepsTheFullestRun) {
   // 576 identical cases (Baltacioglu's mpp01): eq. (1) prefers the k = 5
   // run, a pyramid of 155 cases with more support; the k = 1 run stacks 358.
@@ -134,7 +128,7 @@ TEST(PlanPallet, SweepChoiceVolumeKeepsTheFullestRun) {
   p.sweep_choice = SweepChoice::kVolume;
   const Plan by_volume = PlanPallet(order, p);
   EXPECT_TRUE(CheckPlan(order, by_volume).empty());
-  EXPECT_GT(BoxVolume(by_volume), 1.5 * BoxVolume(by_score));
+  EXPECT_GT(Utilisation(by_volume), 1.5 * Utilisation(by_score));
   EXPECT_EQ(by_volume.best_k, 1);
   EXPECT_EQ(by_score.best_k, 5);
   EXPECT_GT(by_score.metrics.avg_box_support, by_volume.metrics.avg_box_support);

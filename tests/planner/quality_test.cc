@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "planner/metrics.h"
 #include "planner/pallet_planner.h"
 #include "planner/plan_checker.h"
 #include "tests/planner/test_orders.h"
@@ -21,14 +22,6 @@ struct Baseline {
   int64_t min_stacked;
   double min_utilisation;
 };
-
-// Box volume over the pallet's load space (deck x max load height).
-double Utilisation(const Plan& plan) {
-  double volume = 0;
-  for (const Placement& p : plan.placements) volume += static_cast<double>(p.box.volume());
-  return volume / (static_cast<double>(plan.pallet.length_mm) * plan.pallet.width_mm *
-                   plan.pallet.max_load_height_mm);
-}
 
 std::vector<Baseline> ReadBaseline() {
   std::ifstream in(std::string(PALLETPLAN_TEST_DATA) + "/planner/quality_baseline.csv");
