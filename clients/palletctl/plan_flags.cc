@@ -1,8 +1,9 @@
 #include "clients/palletctl/plan_flags.h"
 
-#include <map>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace palletplan::palletctl {
 namespace {
@@ -31,6 +32,25 @@ std::function<void(Msg*)> BindBool(CLI::App* app, const std::string& name,
       app->add_flag("--" + name + ",!--no-" + name, *value, help)->group(group);
   return [opt, value, set](Msg* msg) {
     if (opt->count() > 0) set(msg, *value);
+  };
+}
+
+// Option `name` taking one of the names of `choices`; `set` is called with the
+// matching value when the option was given (CLI11 rejects any other name).
+template <typename Msg, typename E>
+std::function<void(Msg*)> BindChoice(CLI::App* app, const std::string& name,
+                                     const std::string& help, const std::string& group,
+                                     std::vector<std::pair<std::string, E>> choices,
+                                     std::function<void(Msg*, E)> set) {
+  auto value = std::make_shared<std::string>();
+  std::vector<std::string> names;
+  for (const auto& [n, v] : choices) names.push_back(n);
+  CLI::Option* opt =
+      app->add_option(name, *value, help)->check(CLI::IsMember(names))->group(group);
+  return [opt, value, choices = std::move(choices), set](Msg* msg) {
+    if (opt->count() == 0) return;
+    for (const auto& [n, v] : choices)
+      if (n == *value) set(msg, v);
   };
 }
 
@@ -124,59 +144,33 @@ void PlanFlags::AddTo(CLI::App* app) {
       "re-plan with stricter statics when the replay says UNSTABLE (default: on)", kPlanner,
       [](Opts* o, bool v) { o->set_replan_unstable(v); }));
 
-  auto robot = std::make_shared<std::string>();
-  const std::map<std::string, v1::RobotModel> kRobots = {
-      {"one-sided", v1::ROBOT_ONE_SIDED},
-      {"multi-sided", v1::ROBOT_MULTI_SIDED},
-      {"top-front", v1::ROBOT_TOP_FRONT}};
-  CLI::Option* robot_opt =
-      app->add_option("--robot", *robot,
-                      "robot model of the loading sequence: one-sided (default), "
-                      "multi-sided, top-front")
-          ->check(CLI::IsMember({"one-sided", "multi-sided", "top-front"}))
-          ->group(kPlanner);
-  appliers_.push_back([robot_opt, robot, kRobots](Opts* o) {
-    if (robot_opt->count() > 0) o->set_robot_model(kRobots.at(*robot));
-  });
-
-  auto bounds = std::make_shared<std::string>();
-  CLI::Option* bounds_opt =
-      app->add_option("--density-bounds", *bounds,
-                      "what the global score's density is measured against: stack (default, "
-                      "the stack's bounding box) or pallet (pallet footprint x stack height)")
-          ->check(CLI::IsMember({"stack", "pallet"}))
-          ->group(kPlanner);
-  appliers_.push_back([bounds_opt, bounds](Opts* o) {
-    if (bounds_opt->count() == 0) return;
-    o->set_density_bounds(*bounds == "pallet" ? v1::DENSITY_BOUNDS_PALLET
-                                              : v1::DENSITY_BOUNDS_STACK);
-  });
-
-  auto candidates = std::make_shared<std::string>();
-  CLI::Option* candidates_opt =
-      app->add_option("--local-candidates", *candidates,
-                      "children of a search state: per-state (default, the k best drops of "
-                      "all drop maps) or per-map (the k best of every drop map)")
-          ->check(CLI::IsMember({"per-state", "per-map"}))
-          ->group(kPlanner);
-  appliers_.push_back([candidates_opt, candidates](Opts* o) {
-    if (candidates_opt->count() == 0) return;
-    o->set_local_candidates(*candidates == "per-map" ? v1::LOCAL_CANDIDATES_PER_MAP
-                                                     : v1::LOCAL_CANDIDATES_PER_STATE);
-  });
-
-  auto choice = std::make_shared<std::string>();
-  CLI::Option* choice_opt =
-      app->add_option("--sweep-choice", *choice,
-                      "which run of the k sweep is the plan: score (default, the best global "
-                      "score) or volume (the most box volume)")
-          ->check(CLI::IsMember({"score", "volume"}))
-          ->group(kPlanner);
-  appliers_.push_back([choice_opt, choice](Opts* o) {
-    if (choice_opt->count() == 0) return;
-    o->set_sweep_choice(*choice == "volume" ? v1::SWEEP_CHOICE_VOLUME
-                                            : v1::SWEEP_CHOICE_GLOBAL_SCORE);
-  });
+  appliers_.push_back(BindChoice<Opts, v1::RobotModel>(
+      app, "--robot",
+      "robot model of the loading sequence: one-sided (default), multi-sided, top-front",
+      kPlanner,
+      {{"one-sided", v1::ROBOT_ONE_SIDED},
+       {"multi-sided", v1::ROBOT_MULTI_SIDED},
+       {"top-front", v1::ROBOT_TOP_FRONT}},
+      [](Opts* o, v1::RobotModel v) { o->set_robot_model(v); }));
+  appliers_.push_back(BindChoice<Opts, v1::DensityBounds>(
+      app, "--density-bounds",
+      "what the global score's density is measured against: stack (default, the stack's "
+      "bounding box) or pallet (pallet footprint x stack height)",
+      kPlanner, {{"stack", v1::DENSITY_BOUNDS_STACK}, {"pallet", v1::DENSITY_BOUNDS_PALLET}},
+      [](Opts* o, v1::DensityBounds v) { o->set_density_bounds(v); }));
+  appliers_.push_back(BindChoice<Opts, v1::LocalCandidates>(
+      app, "--local-candidates",
+      "children of a search state: per-state (default, the k best drops of all drop maps) or "
+      "per-map (the k best of every drop map)",
+      kPlanner,
+      {{"per-state", v1::LOCAL_CANDIDATES_PER_STATE}, {"per-map", v1::LOCAL_CANDIDATES_PER_MAP}},
+      [](Opts* o, v1::LocalCandidates v) { o->set_local_candidates(v); }));
+  appliers_.push_back(BindChoice<Opts, v1::SweepChoice>(
+      app, "--sweep-choice",
+      "which run of the k sweep is the plan: score (default, the best global score) or volume "
+      "(the most box volume)",
+      kPlanner, {{"score", v1::SWEEP_CHOICE_GLOBAL_SCORE}, {"volume", v1::SWEEP_CHOICE_VOLUME}},
+      [](Opts* o, v1::SweepChoice v) { o->set_sweep_choice(v); }));
 
   appliers_.push_back(BindBool<Opts>(
       app, "robot-constraint",

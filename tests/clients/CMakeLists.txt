@@ -1,4 +1,5 @@
 # palletctl_summary_test: the human summaries, on hand-made messages.
+# palletctl_plan_flags_test: the planner flags into PlanOptions.
 # palletctl end to end: each test runs the palletctl binary against a palletd
 # started on 127.0.0.1 port 0 (tests/clients/python/ is the service
 # engineer's external Python client test).
@@ -6,6 +7,9 @@ if(TARGET palletctl_lib)
   add_executable(palletctl_summary_test summary_test.cc)
   target_link_libraries(palletctl_summary_test PRIVATE palletplan::palletctl_lib GTest::gtest_main)
   gtest_discover_tests(palletctl_summary_test DISCOVERY_TIMEOUT 30)
+  add_executable(palletctl_plan_flags_test plan_flags_test.cc)
+  target_link_libraries(palletctl_plan_flags_test PRIVATE palletplan::palletctl_lib GTest::gtest_main)
+  gtest_discover_tests(palletctl_plan_flags_test DISCOVERY_TIMEOUT 30)
 endif()
 
 if(TARGET palletctl AND TARGET palletd)
