@@ -38,6 +38,7 @@
 #include "CLI/CLI.hpp"
 #include "grpcpp/grpcpp.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
+#include "planner/pallet_planner.h"
 #include "server/plan_files.h"
 
 extern char** environ;
@@ -221,8 +222,10 @@ int Main(int argc, char** argv) {
   std::printf("server %s%s, %d clients, %.0f s, %zu orders (%d boxes in all)\n",
               server.c_str(), palletd.port() ? " (started by load_bench)" : "", clients,
               duration_s, orders.size(), boxes_in_orders);
-  std::string ks = "1";  // the planner's sweep: 1, then multiples of the step 5
-  for (int k = 5; k <= k_max; k += 5) ks += ", " + std::to_string(k);
+  BeamSearchParams sweep;  // the planner's default step, with this k_max
+  sweep.k_max = k_max;
+  std::string ks;
+  for (int k : SweepKs(SanitizeParams(sweep))) ks += (ks.empty() ? "" : ", ") + std::to_string(k);
   std::printf("planner options: k_max=%d (sweep k = %s), verify=%s, "
               "transport_test=%s, other options default; deadline %.0f s per call, "
               "%d ms back-off after RESOURCE_EXHAUSTED\n",

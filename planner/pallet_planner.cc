@@ -66,16 +66,6 @@ struct RunResult {
   StopReason stopped = StopReason::kNone;
 };
 
-std::vector<int> SweepKs(const BeamSearchParams& p) {
-  if (p.k_fixed > 0) return {p.k_fixed};
-  // k = 1, then k_step, 2 k_step, ... <= k_max: the paper's "k = 1 to k_max
-  // in increments of 5" with six runs for k_max = 25.
-  std::vector<int> ks = {1};
-  for (int k = p.k_step; k <= p.k_max; k += p.k_step)
-    if (k > 1) ks.push_back(k);
-  return ks;
-}
-
 Plan ToPlan(const Order& order, const Problem& problem, const PalletState& state) {
   Plan plan;
   plan.order_id = order.order_id;
@@ -134,6 +124,16 @@ BeamSearchParams SanitizeParams(BeamSearchParams p) {
   if (!(p.support_divisor > 0)) p.support_divisor = 2.5;
   p.threads = std::clamp(p.threads, 0, 64);
   return p;
+}
+
+std::vector<int> SweepKs(const BeamSearchParams& p) {
+  if (p.k_fixed > 0) return {p.k_fixed};
+  // k = 1, then k_step, 2 k_step, ... <= k_max: the paper's "k = 1 to k_max
+  // in increments of 5" with six runs for k_max = 25.
+  std::vector<int> ks = {1};
+  for (int k = p.k_step; k <= p.k_max; k += p.k_step)
+    if (k > 1) ks.push_back(k);
+  return ks;
 }
 
 Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToken stop,

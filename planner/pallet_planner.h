@@ -14,6 +14,7 @@
 #pragma once
 
 #include <functional>
+#include <vector>
 
 #include "planner/order.h"
 #include "planner/plan.h"
@@ -112,6 +113,10 @@ struct BeamSearchParams {
 
 // Clips out-of-range values to sane ones (resolution >= 1, k_max >= 1, ...).
 BeamSearchParams SanitizeParams(BeamSearchParams p);
+
+// The k of each run of the sweep: {k_fixed} when set, else 1, k_step,
+// 2 k_step, ... <= k_max (the paper's k_max 25, step 5: 1, 5, 10, ..., 25).
+std::vector<int> SweepKs(const BeamSearchParams& p);
 
 // Progress of a running plan, for job watchers. Called from worker threads
 // (serialised by the planner), after every beam iteration, and once more at
