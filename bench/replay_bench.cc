@@ -2,7 +2,7 @@
 // separately the transport test) on generated stable pallets, or on plan
 // files.
 //
-//   replay_bench [--reps N] [--transport] [--full] [--depth D] [--iterations I]
+//   replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I]
 //                [--only NAME]
 //       generated pallets: column grids and interlocked (brick) stacks of
 //       50 and 600 boxes, and a case under a 20 kg box at three mass ratios
@@ -193,6 +193,8 @@ int main(int argc, char** argv) {
       params.heavy_load_ratio = std::atof(argv[++i]);
     } else if (a == "--full") {
       params.freeze_settled = false;
+    } else if (a == "--speeds-only") {
+      params.jitter_is_rest = false;
     } else if (a == "-h" || a == "--help") {
       std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
       return 0;
@@ -204,8 +206,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "plan files come in pairs: PLAN.json ORDER.json\n");
     return 2;
   }
-  std::printf("replay_bench: reps %d, transport %s, freeze_settled %s\n", reps,
-              params.transport_test ? "on" : "off", params.freeze_settled ? "on" : "off");
+  std::printf("replay_bench: reps %d, transport %s, freeze_settled %s, jitter_is_rest %s\n", reps,
+              params.transport_test ? "on" : "off", params.freeze_settled ? "on" : "off",
+              params.jitter_is_rest ? "on" : "off");
   auto want = [&](const char* name) { return std::string(name).find(only) != std::string::npos; };
   if (files.empty()) {
     // 50 boxes: 300 x 200 x 200 mm, 4 x 4 per layer (1200 x 800), 10 kg.

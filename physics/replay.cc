@@ -327,6 +327,8 @@ class Simulation {
         moving_(n_, false),
         reference_(n_),
         window_pose_(n_),
+        window_disp_mm_(n_, 0.0),
+        window_rot_deg_(n_, 0.0),
         max_disp_mm_(n_, 0.0),
         max_rot_deg_(n_, 0.0),
         moved_(n_, false) {
@@ -413,13 +415,22 @@ class Simulation {
   // every simulated body moved less than rest_linear_mm_s and turned less
   // than rest_angular_deg_s on average. With `end_on_move` it also ends at the
   // first body past a threshold.
+  // With `jitter_is_rest` a body also counts as at rest over a window in
+  // which it came no farther from its reference than it had already been,
+  // by more than the window's rest motion (ReplayParams::jitter_is_rest).
   SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move) {
-    return Settle(min_steps, max_steps, end_on_move, p_.rest_steps);
+    return Settle(min_steps, max_steps, end_on_move, p_.rest_steps, false);
   }
-  SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move, int rest_steps) {
+  SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move, int rest_steps,
+                       bool jitter_is_rest) {
     SettleOutcome out;
     RefreshActive();
-    for (int i : active_) window_pose_[i] = world_.body(handle_[i]).getWorldTransform();
+    auto start_window = [&](int i, const btTransform& t) {
+      window_pose_[i] = t;
+      window_disp_mm_[i] = max_disp_mm_[i];
+      window_rot_deg_[i] = max_rot_deg_[i];
+    };
+    for (int i : active_) start_window(i, world_.body(handle_[i]).getWorldTransform());
     const double window_s = rest_steps * dt_;
     const double max_window_mm = p_.rest_linear_mm_s * window_s;
     const double max_window_deg = p_.rest_angular_deg_s * window_s;
@@ -443,9 +454,12 @@ class Simulation {
         const double mm = double((t.getOrigin() - window_pose_[i].getOrigin()).length()) / kMmToM;
         const double deg =
             RotationAngle(window_pose_[i].getRotation().inverse() * t.getRotation()) * kRadToDeg;
-        moving_[i] = mm > max_window_mm || deg > max_window_deg;
+        const bool went_farther = max_disp_mm_[i] - window_disp_mm_[i] > max_window_mm ||
+                                  max_rot_deg_[i] - window_rot_deg_[i] > max_window_deg;
+        moving_[i] = (mm > max_window_mm || deg > max_window_deg) &&
+                     (!jitter_is_rest || went_farther);
         at_rest = at_rest && !moving_[i];
-        window_pose_[i] = t;
+        start_window(i, t);
       }
       if (at_rest && s + 1 >= min_steps) {
         out.at_rest = true;
@@ -532,6 +546,8 @@ class Simulation {
   std::vector<bool> moving_;
   std::vector<btTransform> reference_;
   std::vector<btTransform> window_pose_;  // pose at the start of the rest window
+  // max_disp_mm_ / max_rot_deg_ at the start of the rest window
+  std::vector<double> window_disp_mm_, window_rot_deg_;
   std::vector<double> max_disp_mm_, max_rot_deg_;
   std::vector<bool> moved_;
   std::vector<int> active_;
@@ -880,7 +896,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
     const SettleOutcome o =
         sim.Settle(std::min(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt)),
                    StepsFor(p.final_settle_s, dt), /*end_on_move=*/p.stop_at_first_move,
-                   p.final_rest_steps);
+                   p.final_rest_steps, p.jitter_is_rest);
     note_mover(o, "in the final settle");
   }
 

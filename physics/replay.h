@@ -68,6 +68,16 @@ struct ReplayParams {
   // averages out while a box creeping or tipping at the rest speeds still
   // keeps the settle going. The verdict thresholds are the same.
   int final_rest_steps = 48;
+  // In the final settle a box also counts as at rest over a window in which
+  // it came no farther from its planned pose (displacement or rotation) than
+  // it had already been, by more than the window's rest motion: it jitters
+  // inside the reach it already had. Free-standing columns rock by 1-3 mm
+  // per window for as long as they are simulated (Bullet's solver; columns-600
+  // and set-s2 rnd03 ran the whole final_settle_s with a few hundred boxes
+  // "moving" in every window), while a box that creeps or tips goes farther
+  // each window and keeps the settle going. The verdict thresholds are the
+  // same. false = at rest only below the rest speeds.
+  bool jitter_is_rest = true;
   // Build speed-up: while box k settles, only box k, the boxes that carry it
   // (from the planned geometry, settle_support_depth levels down) and boxes
   // not yet at rest are simulated; the other, settled boxes are frozen in place

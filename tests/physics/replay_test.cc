@@ -217,6 +217,59 @@ TEST(ReplayBuildOrderTest, BoxThatNeedsALaterCounterweightIsUnstable) {
 }
 
 // ---------------------------------------------------------------------------
+// The final settle ends when every box is at rest, where a box that only
+// jitters inside the reach it already had counts as at rest
+// (ReplayParams::jitter_is_rest), and one that tips does not.
+
+// 2 x 2 free columns of ten 150 x 100 x 100 mm boxes (1 m high, 2 kg each):
+// statics says they stand; Bullet's solver keeps their tops rocking by a
+// millimetre or so, which must not keep the settle running to its limit.
+Plan FreeColumns() {
+  std::vector<Placement> v;
+  for (int level = 0; level < 10; ++level)
+    for (int c = 0; c < 4; ++c)
+      v.push_back(P(static_cast<int>(v.size()) + 1, "c",
+                    Box{(c % 2) * 150, (c / 2) * 100, level * 100, 150, 100, 100}, 2));
+  return MakePlan(std::move(v));
+}
+
+TEST(ReplayFinalSettleTest, ColumnsThatOnlyJitterEndItEarly) {
+  const ReplayParams params = NoTransport();
+  auto report = Replay(FreeColumns(), params);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->verdict, Verdict::kStable) << report->reason;
+  const int final_steps = report->steps - report->build_steps;
+  const int longest = static_cast<int>(std::lround(params.final_settle_s / report->time_step_s));
+  EXPECT_GE(final_steps, static_cast<int>(params.final_settle_min_s / report->time_step_s));
+  EXPECT_LT(final_steps, longest);
+
+  // Judged by the rest speeds alone the settle is never shorter, and the
+  // verdict is the same.
+  ReplayParams speeds_only = params;
+  speeds_only.jitter_is_rest = false;
+  auto strict = Replay(FreeColumns(), speeds_only);
+  ASSERT_TRUE(strict.ok()) << strict.status();
+  EXPECT_EQ(strict->verdict, Verdict::kStable) << strict->reason;
+  EXPECT_GE(strict->steps - strict->build_steps, final_steps);
+}
+
+TEST(ReplayFinalSettleTest, ABoxTippingInItKeepsItGoingUntilTheBoxHasFallen) {
+  // No settle between boxes: the top box, its centre 5 % of its length (15
+  // mm) past the support's edge, tips in the final settle; it goes farther
+  // every window, so the settle runs on until it lies on the deck.
+  const Plan plan = MakePlan({P(1, "support", Box{0, 0, 0, 400, 400, 200}, 20),
+                              P(2, "top", Box{265, 50, 200, 300, 300, 300}, 10)});
+  ReplayParams params = NoTransport();
+  params.settle_per_box_s = 0;
+  auto report = Replay(plan, params);
+  ASSERT_TRUE(report.ok()) << report.status();
+  EXPECT_EQ(report->verdict, Verdict::kUnstable);
+  EXPECT_NE(report->reason.find("in the final settle"), std::string::npos) << report->reason;
+  EXPECT_GT(report->boxes[1].rotation_deg, 45.0);
+  EXPECT_TRUE(report->boxes[1].fell);
+}
+
+// ---------------------------------------------------------------------------
 // Tipping under tilted gravity: a rigid block of width w (along the push) and
 // centre height h tips at a/g = (w/2)/h. Friction 0.5 keeps every case below
 // sliding (a/g < 0.5).
