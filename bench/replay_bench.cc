@@ -13,7 +13,9 @@
 // --depth D sets ReplayParams::settle_support_depth (-1 = all the way down).
 // --iterations I sets the solver iterations, the heavy-load ones included.
 // --full turns off freezing of settled boxes (every placed box simulated every
-// step) to compare. Prints one line per case: boxes, verdict, steps, simulated
+// step) to compare. --speeds-only sets ReplayParams::jitter_is_rest false (the
+// final settle's rest judged by the rest speeds alone, the rule before
+// 2026-12-14). Prints one line per case: boxes, verdict, steps, simulated
 // seconds, median wall seconds over the repetitions, first mover.
 #include <algorithm>
 #include <cstdio>
@@ -196,7 +198,7 @@ int main(int argc, char** argv) {
     } else if (a == "--speeds-only") {
       params.jitter_is_rest = false;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
+      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
       return 0;
     } else {
       files.push_back(a);
