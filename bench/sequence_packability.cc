@@ -71,7 +71,6 @@ std::vector<Box> Boxes(const Plan& plan) {
   return boxes;
 }
 
-
 bool Packable(const Plan& plan, RobotModel robot) {
   return std::holds_alternative<sequence::LoadingSequence>(sequence::Sequence(Boxes(plan), robot));
 }
