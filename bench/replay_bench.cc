@@ -3,7 +3,7 @@
 // files.
 //
 //   replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I]
-//                [--only NAME]
+//                [--heavy-ratio R] [--only NAME]
 //       generated pallets: column grids and interlocked (brick) stacks of
 //       50 and 600 boxes, and a case under a 20 kg box at three mass ratios
 //   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]

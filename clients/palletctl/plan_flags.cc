@@ -1,5 +1,6 @@
 #include "clients/palletctl/plan_flags.h"
 
+#include <cctype>
 #include <memory>
 #include <string>
 #include <utility>
@@ -35,8 +36,14 @@ std::function<void(Msg*)> BindBool(CLI::App* app, const std::string& name,
   };
 }
 
-// Option `name` taking one of the names of `choices`; `set` is called with the
+// Option `name` taking one of the names of `choices`, in any case and with
+// `_` for `-` (`multi-sided`, `MULTI_SIDED`); `set` is called with the
 // matching value when the option was given (CLI11 rejects any other name).
+std::string ChoiceKey(std::string s) {
+  for (char& c : s) c = c == '_' ? '-' : static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
 template <typename Msg, typename E>
 std::function<void(Msg*)> BindChoice(CLI::App* app, const std::string& name,
                                      const std::string& help, const std::string& group,
@@ -45,8 +52,9 @@ std::function<void(Msg*)> BindChoice(CLI::App* app, const std::string& name,
   auto value = std::make_shared<std::string>();
   std::vector<std::string> names;
   for (const auto& [n, v] : choices) names.push_back(n);
-  CLI::Option* opt =
-      app->add_option(name, *value, help)->check(CLI::IsMember(names))->group(group);
+  CLI::Option* opt = app->add_option(name, *value, help)
+                         ->transform(CLI::IsMember(names, ChoiceKey))
+                         ->group(group);
   return [opt, value, choices = std::move(choices), set](Msg* msg) {
     if (opt->count() == 0) return;
     for (const auto& [n, v] : choices)

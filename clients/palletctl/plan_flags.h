@@ -1,6 +1,8 @@
 // Planner options as palletctl flags: one flag per field of
 // palletplan.v1.PlanOptions (and its ReplayOptions), named after the field
-// (`k_max` -> `--k-max`). A flag given on the command line overrides the
+// (`k_max` -> `--k-max`; units and suffixes dropped: `resolution_mm` ->
+// `--resolution`, `com_margin_fraction` -> `--com-margin`, `robot_model` ->
+// `--robot`). Enum flags take their names in any case, `_` for `-`. A flag given on the command line overrides the
 // value in the order file's `options`; a flag not given leaves it alone.
 // No range checks here: palletd validates and names the field.
 //

@@ -32,6 +32,15 @@ TEST(PlanFlagsTest, ChoiceFlagsSetTheirEnumField) {
   EXPECT_EQ(d.sweep_choice(), v1::SWEEP_CHOICE_GLOBAL_SCORE);
 }
 
+// The README and `palletctl sequence` spell the robot models as the enum
+// does; `plan` takes either spelling.
+TEST(PlanFlagsTest, ChoiceNamesTakeAnyCaseAndUnderscores) {
+  EXPECT_EQ(Parse({"--robot", "MULTI_SIDED"}).robot_model(), v1::ROBOT_MULTI_SIDED);
+  EXPECT_EQ(Parse({"--robot", "Top_Front"}).robot_model(), v1::ROBOT_TOP_FRONT);
+  EXPECT_EQ(Parse({"--local-candidates", "PER_MAP"}).local_candidates(),
+            v1::LOCAL_CANDIDATES_PER_MAP);
+}
+
 TEST(PlanFlagsTest, ChoiceFlagsNotGivenLeaveTheFieldsUnset) {
   const v1::PlanOptions o = Parse({});
   EXPECT_EQ(o.robot_model(), v1::ROBOT_MODEL_UNSPECIFIED);
