@@ -78,7 +78,7 @@ int main(int argc, char** argv) {
   auto server = palletplan::PalletServer::Start(options);
   if (!server.ok()) {
     spdlog::critical("palletd: {}", server.status().ToString());
-    return 1;
+    return absl::IsInvalidArgument(server.status()) ? 2 : 1;
   }
   std::cout << "palletd listening on " << (*server)->address() << std::endl;
 

@@ -31,7 +31,26 @@ ServerOptions SanitizeServerOptions(ServerOptions o) {
   return o;
 }
 
+namespace {
+
+// HOST:PORT with a port of 0-65535 (gRPC would wrap a larger one), or unix:.
+absl::Status CheckListen(const std::string& listen) {
+  if (listen.rfind("unix:", 0) == 0) return absl::OkStatus();
+  const size_t colon = listen.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
+  if (port.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+      std::stoi(port) > 65535) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("listen: must be HOST:PORT with a port of 0-65535, got \"", listen, "\""));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::StatusOr<std::unique_ptr<PalletServer>> PalletServer::Start(const ServerOptions& options) {
+  RETURN_IF_ERROR(CheckListen(options.listen));
   std::unique_ptr<PalletServer> s(new PalletServer());
   s->env_.options = SanitizeServerOptions(options);
   const ServerOptions& o = s->env_.options;
@@ -43,12 +62,16 @@ absl::StatusOr<std::unique_ptr<PalletServer>> PalletServer::Start(const ServerOp
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   builder.AddListeningPort(o.listen, grpc::InsecureServerCredentials(), &s->port_);
+  // gRPC sets SO_REUSEPORT by default: a second palletd on a port in use
+  // would start and take half of the calls. Without it, it cannot listen.
+  builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
   builder.SetMaxReceiveMessageSize(o.max_message_bytes);
   builder.SetMaxSendMessageSize(std::max(o.max_message_bytes, 64 << 20));
   for (const auto& service : s->registry_.services()) builder.RegisterService(service.get());
   s->server_ = builder.BuildAndStart();
   if (!s->server_ || s->port_ == 0) {
-    return absl::UnavailableError(absl::StrCat("cannot listen on ", o.listen));
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on ", o.listen, " (address in use, or not this host's?)"));
   }
   const size_t colon = o.listen.rfind(':');
   s->address_ = absl::StrCat(o.listen.substr(0, colon), ":", s->port_);

@@ -7,7 +7,9 @@
 //
 // Command parsing lives here; each subcommand is one file <name>_command.cc
 // in this folder (compiled automatically) and one line in kCommands below.
+#include <algorithm>
 #include <iostream>
+#include <string>
 
 #include "CLI/CLI.hpp"
 #include "clients/palletctl/common.h"
@@ -52,6 +54,20 @@ namespace {
 constexpr RegisterFn kCommands[] = {PALLETCTL_COMMANDS(PALLETCTL_ENTRY)};
 #undef PALLETCTL_ENTRY
 
+// CLI11 check of --server: HOST:PORT with a port of 1-65535 (gRPC would
+// wrap a larger one), or a unix: address.
+std::string CheckServerAddress(const std::string& address) {
+  if (address.rfind("unix:", 0) == 0) return "";
+  const size_t colon = address.rfind(':');
+  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
+  if (port.empty() || port.size() > 5 ||
+      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+      std::stoi(port) < 1 || std::stoi(port) > 65535) {
+    return "must be HOST:PORT with a port of 1-65535, got \"" + address + "\"";
+  }
+  return "";
+}
+
 int Main(int argc, char** argv) {
   CLI::App app{
       "palletctl: plan pallets and verify plans with a palletd server.\n"
@@ -64,7 +80,8 @@ int Main(int argc, char** argv) {
 
   GlobalOptions global;
   app.add_option("--server", global.server, "palletd address, HOST:PORT")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Validator(CheckServerAddress, "HOST:PORT"));
   app.add_option("--deadline", global.deadline_s,
                  "deadline of the call, s (default: plan 600, verify 300, health 5)")
       ->check(CLI::PositiveNumber);
@@ -77,8 +94,14 @@ int Main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int cli_code = app.exit(e);  // prints help or the parse error
-    return cli_code == 0 ? kOk : kUsage;
+    // --json may come after the error, so argv is asked, not `global`.
+    const bool json = std::find(argv + 1, argv + argc, std::string("--json")) != argv + argc;
+    if (e.get_exit_code() == 0 || !json) {
+      return app.exit(e) == 0 ? kOk : kUsage;  // prints help or the parse error
+    }
+    global.json = true;
+    return ReportLocalError(global, "bad command line", absl::InvalidArgumentError(e.what()),
+                            kUsage);
   }
   for (const Command& command : commands) {
     if (command.app->parsed()) return command.run();

@@ -279,6 +279,21 @@ TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
             kUsage);
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", kOrder, "--sweep-choice", "luck"}).exit_code,
             kUsage);
+  // gRPC would wrap port 99999 to 34463 and call whatever listens there.
+  const RunResult port = RunCommand({PALLETCTL_PATH, "health", "--server", "127.0.0.1:99999"});
+  EXPECT_EQ(port.exit_code, kUsage);
+  EXPECT_NE(port.err.find("port of 1-65535"), std::string::npos) << port.err;
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "health", "--server", "localhost"}).exit_code, kUsage);
+}
+
+TEST_F(PalletctlTest, BadCommandLineWithJsonPrintsTheErrorAsJson) {
+  const RunResult r = RunCommand({PALLETCTL_PATH, "plan", "--bogus", kOrder, "--json"});
+  EXPECT_EQ(r.exit_code, kUsage);
+  const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << r.out;
+  EXPECT_EQ(out["exit_code"], kUsage);
+  EXPECT_NE(out["error"]["message"].get<std::string>().find("--bogus"), std::string::npos)
+      << r.out;
 }
 
 TEST(PalletctlNoServerTest, UnreachableServerExitsUnreachable) {

@@ -120,6 +120,27 @@ class PalletdTest : public ::testing::Test {
   std::unique_ptr<grpc::health::v1::Health::Stub> health_;
 };
 
+// gRPC's default SO_REUSEPORT would let a second palletd share the port and
+// take half of the calls.
+TEST_F(PalletdTest, ASecondServerCannotListenOnAPortInUse) {
+  ServerOptions o = Options();
+  o.listen = server_->address();
+  const absl::StatusOr<std::unique_ptr<PalletServer>> second = PalletServer::Start(o);
+  EXPECT_FALSE(second.ok());
+  EXPECT_EQ(Health(""), HealthResponse::SERVING);
+}
+
+TEST_F(PalletdTest, AListenAddressWithABadPortIsRejected) {
+  for (const char* listen : {"127.0.0.1:99999", "127.0.0.1", "127.0.0.1:http", "127.0.0.1:"}) {
+    ServerOptions o = Options();
+    o.listen = listen;
+    const absl::StatusOr<std::unique_ptr<PalletServer>> s = PalletServer::Start(o);
+    ASSERT_FALSE(s.ok()) << listen;
+    EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument) << listen;
+    EXPECT_NE(s.status().message().find("listen:"), std::string::npos) << s.status();
+  }
+}
+
 TEST_F(PalletdTest, ValidOrderGetsAStablePlanThatPassesTheChecker) {
   const v1::PlanPalletRequest request = SmallOrder();
   v1::PlanPalletResponse response;
