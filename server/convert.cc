@@ -375,6 +375,12 @@ v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report) {
   return p;
 }
 
+v1::Plan ToProto(const VerifiedPlan& verified) {
+  v1::Plan p = ToProto(verified.plan, verified.report);
+  p.mutable_verification()->set_not_requested(verified.not_requested);
+  return p;
+}
+
 // ---------------------------------------------------------------- plan in
 
 physics::StabilityReport FromProto(const v1::Verification& v) {

@@ -58,6 +58,8 @@ v1::Verification ToProto(const physics::StabilityReport& report);
 // The FORMATS.md plan shape: placements (with sku, seq, position, extents,
 // orientation, mass), unplaced, metrics and the replay report.
 v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report);
+// The same for the pipeline's answer (Verification.not_requested included).
+v1::Plan ToProto(const VerifiedPlan& verified);
 
 // ---- Plan (inbound, VerifyPlan and plan files) ----
 

@@ -44,6 +44,8 @@ absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOpt
   out.plan = PlanAndSequence(order, options, options.beam, stop, progress);
   if (!options.verify || out.plan.stopped != StopReason::kNone) {
     out.report.stopped = out.plan.stopped;
+    out.not_requested = !options.verify;
+    if (!options.verify) out.report.reason = "not requested: options.verify is false";
     return out;
   }
   const ReplayFn replay = options.replay_fn ? options.replay_fn : ReplayFn(physics::Replay);

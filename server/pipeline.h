@@ -66,6 +66,7 @@ struct VerifiedPlan {
   // Their count and a one-line account of them (when more than one) are
   // also in plan.attempts and plan.retry_note, which go out with the plan.
   std::vector<PlanAttempt> attempts;
+  bool not_requested = false;  // options.verify was false (verdict NOT_RUN)
 };
 
 // Plans, sequences and (unless off) replays `order`, re-planning an UNSTABLE

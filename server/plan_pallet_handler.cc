@@ -37,7 +37,7 @@ absl::Status HandlePlanPallet(const ServiceEnv& env, const CallContext& call,
   if (verified.plan.stopped != StopReason::kNone) {
     log->stopped = StopReasonName(verified.plan.stopped);
   }
-  *response->mutable_plan() = ToProto(verified.plan, verified.report);
+  *response->mutable_plan() = ToProto(verified);
   return absl::OkStatus();
 }
 

@@ -8,7 +8,8 @@ namespace palletplan::palletctl {
 const char kExitCodeHelp[] =
     "Exit codes:\n"
     "  0  stable plan / plan verified STABLE / server SERVING\n"
-    "  1  other error (server INTERNAL, cannot write a file, ...)\n"
+    "  1  other error (server INTERNAL, cannot write a file, job NOT_FOUND, a job\n"
+    "     FAILED or CANCELLED, ...)\n"
     "  2  bad command line\n"
     "  3  invalid input: the input file is unreadable or invalid, or the server\n"
     "     answered INVALID_ARGUMENT (the message names the field)\n"

@@ -12,9 +12,11 @@
 //   palletctl result JOB_ID [-o F]   the plan (JSON) to F or stdout
 //   palletctl list [--state S]... [--client C] [--limit N]
 //
-// Exit codes: 0 accepted / found / SUCCEEDED; 1 FAILED or CANCELLED (after
-// --wait / watch / result); 3 invalid input (file or INVALID_ARGUMENT);
-// 5 unreachable; 6 queue full; 1 other errors (NOT_FOUND, ALREADY_EXISTS).
+// Exit codes: 0 accepted / found / SUCCEEDED with a STABLE plan; 1 FAILED
+// or CANCELLED (after --wait / watch / result); 3 invalid input (file or
+// INVALID_ARGUMENT); 4 SUCCEEDED but the plan is not STABLE (the verdict
+// and reason go to stderr, the plan is still written); 5 unreachable; 6
+// queue full; 1 other errors (NOT_FOUND, ALREADY_EXISTS).
 #include <unistd.h>
 
 #include <chrono>
@@ -28,6 +30,7 @@
 
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/summary.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
 #include "server/plan_files.h"
 
@@ -140,6 +143,39 @@ int ExitForFinal(const v1::JobEvent& e) {
   return kError;
 }
 
+// A succeeded job's exit code comes from its result, as `plan` and `truss`
+// do it: 0 when the plan is STABLE (or its replay was switched off), 4 when
+// it is not (then the verdict and reason go to stderr). `verdict` gets the
+// plan's verdict, "STABLE" / "UNSTABLE" / "NOT_RUN" (truss: the worst bin's).
+ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
+  std::string reason;
+  ExitCode code = kOk;
+  if (job.result().has_pallet()) {
+    const v1::Plan& plan = job.result().pallet().plan();
+    *verdict = v1::Verdict_Name(plan.verification().verdict());
+    reason = plan.verification().reason();
+    code = ExitCodeForPlan(plan);
+  } else if (job.result().has_truss()) {
+    const nlohmann::json plan =
+        nlohmann::json::parse(job.result().truss().plan_json(), nullptr, false);
+    *verdict = "STABLE";
+    for (const nlohmann::json& bin : plan.is_object() ? plan.value("bins", nlohmann::json::array())
+                                                      : nlohmann::json::array()) {
+      const nlohmann::json v = bin.value("verification", nlohmann::json::object());
+      const std::string bin_verdict = v.value("verdict", "NOT_RUN");
+      if (bin_verdict == "STABLE" || *verdict == "UNSTABLE") continue;
+      *verdict = bin_verdict;
+      reason = "bin " + bin.value("truss_id", std::string("?")) + ": " + v.value("reason", "");
+    }
+    code = *verdict == "STABLE" ? kOk : kNotStable;
+  }
+  if (code != kOk) {
+    std::cerr << "palletctl: job " << job.job_id() << ": the plan is " << *verdict
+              << (reason.empty() ? "" : ": " + reason) << "\n";
+  }
+  return code;
+}
+
 void PrintFinal(const v1::JobEvent& e) {
   if (e.state() == v1::JOB_FAILED) {
     std::cerr << "palletctl: job " << e.job_id() << " FAILED: " << e.error().code_name() << ": "
@@ -247,17 +283,22 @@ int RunSubmit(const GlobalOptions& global, const SubmitArgs& args) {
   if (!watched.ok()) return ReportRpcError(global, "WatchJob", watched);
   PrintFinal(last);
   int code = ExitForFinal(last);
-  if (last.state() == v1::JOB_SUCCEEDED && !args.plan_path.empty()) {
+  std::string verdict;
+  if (last.state() == v1::JOB_SUCCEEDED) {
     v1::Job done;
     const grpc::Status got = GetJob(global, id, true, &done);
     if (!got.ok()) return ReportRpcError(global, "GetJob", got);
-    code = WriteResult(global, done, args.plan_path);
+    code = args.plan_path.empty() ? kOk : WriteResult(global, done, args.plan_path);
+    const ExitCode stable = ExitForResult(done, &verdict);
+    if (code == kOk) code = stable;
+    if (!global.json) std::cout << "verdict: " << verdict << "\n";
   }
   if (global.json) {
     PrintJson({{"job_id", id},
                {"created", response.created()},
                {"state", StateName(last.state())},
                {"final", JobJson(last)},
+               {"verdict", verdict},
                {"plan_file", args.plan_path},
                {"exit_code", code}});
   }
@@ -283,8 +324,22 @@ int RunWatch(const GlobalOptions& global, const std::string& id) {
   const grpc::Status status = Follow(global, id, /*print=*/true, &last);
   if (!status.ok()) return ReportRpcError(global, "WatchJob", status);
   PrintFinal(last);
-  if (global.json) PrintJson(JobJson(last));
-  return ExitForFinal(last);
+  int code = ExitForFinal(last);
+  std::string verdict;
+  if (last.state() == v1::JOB_SUCCEEDED) {
+    v1::Job done;
+    const grpc::Status got = GetJob(global, id, true, &done);
+    if (!got.ok()) return ReportRpcError(global, "GetJob", got);
+    code = ExitForResult(done, &verdict);
+    if (!global.json) std::cout << "verdict: " << verdict << "\n";
+  }
+  if (global.json) {
+    nlohmann::json out = JobJson(last);
+    out["verdict"] = verdict;
+    out["exit_code"] = code;
+    PrintJson(out);
+  }
+  return code;
 }
 
 int RunCancel(const GlobalOptions& global, const std::string& id) {
@@ -325,7 +380,10 @@ int RunResult(const GlobalOptions& global, const std::string& id, const std::str
     std::cerr << "palletctl: job " << id << " was CANCELLED: this is the best plan found before\n";
   }
   const int code = WriteResult(global, job, path);
-  return code == kOk && job.state() != v1::JOB_SUCCEEDED ? kError : code;
+  if (code != kOk) return code;
+  if (job.state() != v1::JOB_SUCCEEDED) return kError;
+  std::string verdict;
+  return ExitForResult(job, &verdict);
 }
 
 // ---------------------------------------------------------------- list

@@ -32,8 +32,6 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
     return ReportLocalError(global, "cannot read order", request.status(), kInvalidInput);
   }
   args.flags.ApplyTo(request->mutable_options());
-  const bool verify_requested =
-      !request->options().has_verify() || request->options().verify();
 
   auto stub = v1::PalletService::NewStub(MakeChannel(global));
   grpc::ClientContext context;
@@ -50,7 +48,7 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
       return ReportLocalError(global, "cannot write plan", written, kError);
     }
   }
-  const ExitCode code = ExitCodeForPlan(response.plan(), verify_requested);
+  const ExitCode code = ExitCodeForPlan(response.plan());
   if (global.json) {
     nlohmann::json out = PlanSummaryJson(response.plan(), call_s);
     out["plan_file"] = args.plan_path;

@@ -73,10 +73,10 @@ void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
 
 }  // namespace
 
-ExitCode ExitCodeForPlan(const v1::Plan& plan, bool verify_requested) {
+ExitCode ExitCodeForPlan(const v1::Plan& plan) {
   const v1::Verdict verdict = plan.verification().verdict();
   if (verdict == v1::STABLE) return kOk;
-  if (verdict == v1::NOT_RUN && !verify_requested) return kOk;
+  if (verdict == v1::NOT_RUN && plan.verification().not_requested()) return kOk;
   return kNotStable;
 }
 

@@ -12,10 +12,10 @@
 
 namespace palletplan::palletctl {
 
-// Exit code for a plan that came back: kOk when STABLE, or NOT_RUN because
-// verification was switched off (`verify_requested` false); kNotStable
-// otherwise.
-ExitCode ExitCodeForPlan(const palletplan::v1::Plan& plan, bool verify_requested);
+// Exit code for a plan that came back (from PlanPallet or a job): kOk when
+// STABLE, or NOT_RUN because the request switched verification off
+// (Verification.not_requested); kNotStable otherwise.
+ExitCode ExitCodeForPlan(const palletplan::v1::Plan& plan);
 ExitCode ExitCodeForVerification(const palletplan::v1::Verification& verification);
 
 // A few lines: boxes stacked / ordered (and what was not placed), density,

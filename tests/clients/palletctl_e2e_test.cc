@@ -38,7 +38,8 @@ class PalletctlTest : public ::testing::Test {
   static void SetUpTestSuite() {
     palletd_ = std::make_unique<Palletd>();
     std::string error;
-    if (!palletd_->Start(PALLETD_PATH, {}, &error)) {
+    const std::string store = palletplan::testing::MakeTempDir() + "/jobs.db";
+    if (!palletd_->Start(PALLETD_PATH, {"--store", store}, &error)) {
       start_error_ = new std::string(error);
       palletd_.reset();
     }
@@ -260,6 +261,34 @@ TEST_F(PalletctlTest, JsonErrorOutputParses) {
   ASSERT_FALSE(out.is_discarded()) << r.out;
   EXPECT_EQ(out["exit_code"], kInvalidInput);
   EXPECT_TRUE(out["error"]["message"].is_string());
+}
+
+// A job's plan decides the exit code as `plan` does, and the verdict is shown.
+TEST_F(PalletctlTest, JobsExitNotStableWhenTheirPlanIsNotStable) {
+  const std::string plan_path = dir_ + "/plan.json";
+  // 0.05 mm: every settled box moves more than that, so the plan is UNSTABLE.
+  RunResult r = Ctl(Cat({"submit", kOrder, "--wait", "-o", plan_path, "--max-displacement", "0.05",
+                         "--no-replan-unstable"},
+                        kFast));
+  EXPECT_EQ(r.exit_code, kNotStable) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict: UNSTABLE"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("the plan is UNSTABLE"), std::string::npos) << r.err;
+  v1::Plan plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());  // still written
+  EXPECT_EQ(plan.verification().verdict(), v1::UNSTABLE);
+  const std::string id = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(Ctl({"result", id, "-o", dir_ + "/again.json"}).exit_code, kNotStable);
+  EXPECT_EQ(Ctl({"watch", id}).exit_code, kNotStable);
+
+  r = Ctl(Cat({"submit", kOrder, "--wait"}, kFast));
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict: STABLE"), std::string::npos) << r.out;
+  // Verification switched off: NOT_RUN as asked, exit 0.
+  r = Ctl(Cat({"submit", kOrder, "--wait", "--no-verify", "--json"}, kFast));
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << r.out;
+  EXPECT_EQ(out["verdict"], "NOT_RUN");
 }
 
 TEST_F(PalletctlTest, HealthIsServing) {

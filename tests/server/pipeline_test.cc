@@ -99,6 +99,9 @@ TEST(PipelineSafetyNetTest, UnstablePlanIsReplannedWithStricterStatics) {
   strict.verify = false;
   auto expected = PlanAndVerify(order, strict);
   ASSERT_TRUE(expected.ok());
+  EXPECT_TRUE(expected->not_requested);  // verify off: NOT_RUN, as asked
+  EXPECT_EQ(expected->report.verdict, physics::Verdict::kNotRun);
+  EXPECT_FALSE(r->not_requested);
   ASSERT_EQ(r->plan.placements.size(), expected->plan.placements.size());
   for (size_t i = 0; i < r->plan.placements.size(); ++i) {
     EXPECT_EQ(r->plan.placements[i].box, expected->plan.placements[i].box) << i;

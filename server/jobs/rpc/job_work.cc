@@ -130,7 +130,7 @@ absl::StatusOr<std::string> RunPallet(const v1::PlanPalletRequest& request, cons
   ASSIGN_OR_RETURN(VerifiedPlan verified,
                    PlanAndVerify(in.order, in.options.pipeline, linked.token(), on_plan));
   v1::JobResult result;
-  *result.mutable_pallet()->mutable_plan() = ToProto(verified.plan, verified.report);
+  *result.mutable_pallet()->mutable_plan() = ToProto(verified);
   return result.SerializeAsString();
 }
 
