@@ -105,7 +105,8 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
         errors.push_back(absl::StrCat(name(i), " and ", name(j), ": overlap"));
   }
   if (pal.max_load_weight_g > 0 && total_weight > pal.max_load_weight_g)
-    errors.push_back("pallet: max load weight exceeded");
+    errors.push_back(absl::StrCat("pallet: the plan weighs ", total_weight / 1000.0,
+                                  " kg, max load weight ", pal.max_load_weight_g / 1000.0, " kg"));
 
   // Support from below: the deck, or boxes whose top is at the base; the
   // centre of mass inside the convex hull of the contact rectangles.
@@ -119,12 +120,13 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
       const int64_t area = FootprintOverlap(b, s);
       if (j == i || s.max_z() != b.z || area == 0) continue;
       supporters[i].push_back({j, area});
-      if (pl[j].seq >= pl[i].seq)
+      if (options.check_support && pl[j].seq >= pl[i].seq)
         errors.push_back(absl::StrCat(name(i), ": loaded before its support ", name(j)));
       const double x0 = std::max(b.x, s.x), x1 = std::min(b.max_x(), s.max_x());
       const double y0 = std::max(b.y, s.y), y1 = std::min(b.max_y(), s.max_y());
       corners.insert(corners.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}});
     }
+    if (!options.check_support) continue;
     if (supporters[i].empty()) {
       errors.push_back(name(i) + ": not supported from below");
       continue;
@@ -160,10 +162,18 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
     std::map<std::string, int64_t> count;
     for (const Placement& p : pl) ++count[p.sku];
     for (const Unplaced& u : plan.unplaced) count[u.sku] += u.quantity;
-    for (const CaseType& c : order.case_types)
-      if (count[c.sku] != c.quantity)
+    for (const CaseType& c : order.case_types) {
+      if (options.counts_at_most) {
+        int64_t placed = 0;
+        for (const Placement& p : pl) placed += p.sku == c.sku;
+        if (placed > c.quantity)
+          errors.push_back(absl::StrCat("sku ", c.sku, ": ", placed, " placed, ordered ",
+                                        c.quantity));
+      } else if (count[c.sku] != c.quantity) {
         errors.push_back(absl::StrCat("sku ", c.sku, ": ", count[c.sku],
                                       " placed + unplaced, ordered ", c.quantity));
+      }
+    }
   }
   return errors;
 }

@@ -14,7 +14,13 @@ struct CheckOptions {
   // Each box's centre of mass must lie inside the convex hull of its support
   // contacts, at least this fraction of its shorter side from the hull's edge.
   double com_margin_fraction = 0.0;
+  // Support from below, the centre of mass over it, and gravity order. Off
+  // for a plan that a physics replay judges instead (VerifyPlan).
+  bool check_support = true;
   bool check_counts = true;  // placed + unplaced == ordered, per sku
+  // With check_counts: only placed <= ordered, per sku (a plan from another
+  // planner need not list what it left off).
+  bool counts_at_most = false;
 };
 
 // Returns one human-readable line per violation; empty = plan is valid.

@@ -5,6 +5,7 @@
 #include "absl/strings/str_cat.h"
 #include "physics/replay.h"
 #include "planner/order.h"
+#include "planner/plan_checker.h"
 #include "planner/status.h"
 #include "server/call_runner.h"
 #include "server/convert.h"
@@ -48,6 +49,10 @@ absl::Status HandleVerifyPlan(const ServiceEnv& env, const CallContext& call,
   log->stacked = static_cast<long long>(plan.placements.size());
   log->verdict = physics::VerdictName((*result)->verdict);
   *response->mutable_verification() = ToProto(**result);
+  CheckOptions rules;
+  rules.check_support = false;  // the replay's to judge
+  rules.counts_at_most = true;  // the plan need not list what it left off
+  for (std::string& v : CheckPlan(*order, plan, rules)) response->add_violations(std::move(v));
   return absl::OkStatus();
 }
 

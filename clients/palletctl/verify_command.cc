@@ -1,8 +1,9 @@
 // palletctl verify PLAN.json --order ORDER.json [replay flags]: sends a plan
 // from any planner (only pallet and placements are needed) with its order to
-// VerifyPlan and prints the physics report.
-// Exit: 0 STABLE, 3 invalid plan or order, 4 UNSTABLE / not run,
-// 5 unreachable / deadline, 6 busy, 1 other.
+// VerifyPlan and prints the physics report and the order's rules the plan
+// breaks (VerifyPlanResponse.violations).
+// Exit: 0 STABLE and no violation, 3 invalid plan or order, 4 UNSTABLE / not
+// run / a violation, 5 unreachable / deadline, 6 busy, 1 other.
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -59,14 +60,18 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
       return ReportLocalError(global, "cannot write plan", written, kError);
     }
   }
-  const ExitCode code = ExitCodeForVerification(response.verification());
+  ExitCode code = ExitCodeForVerification(response.verification());
+  if (response.violations_size() > 0) code = kNotStable;
   if (global.json) {
     nlohmann::json out = VerificationSummaryJson(response.verification(), call_s);
+    out["violations"] = nlohmann::json(std::vector<std::string>(response.violations().begin(),
+                                                               response.violations().end()));
     out["plan_file"] = args.plan_path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintVerificationSummary(std::cout, response.verification(), request.plan(), call_s);
+    for (const std::string& v : response.violations()) std::cout << "violates order: " << v << "\n";
   }
   return code;
 }

@@ -154,6 +154,16 @@ TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {
       Ctl({"verify", plan_path, "--order", kOrder, "--no-transport-test"});
   EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
   EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
+
+  // Against an order whose pallet carries 1 kg: STABLE, but not acceptable.
+  absl::StatusOr<v1::PlanPalletRequest> light = ReadPlanRequestFile(kOrder);
+  ASSERT_TRUE(light.ok());
+  light->mutable_pallet()->set_max_load_weight_kg(1);
+  const std::string light_path = dir_ + "/light.json";
+  ASSERT_TRUE(WriteJsonFile(light_path, *light).ok());
+  const RunResult v = Ctl({"verify", plan_path, "--order", light_path, "--no-transport-test"});
+  EXPECT_EQ(v.exit_code, kNotStable) << v.out << v.err;
+  EXPECT_NE(v.out.find("violates order: pallet: the plan weighs"), std::string::npos) << v.out;
 }
 
 TEST_F(PalletctlTest, VerifyTippingPlanExitsNotStable) {

@@ -6,6 +6,7 @@ add_executable(planner_test
   local_search_test.cc
   beam_search_test.cc
   planner_property_test.cc
+  plan_checker_test.cc
   quality_test.cc
   test_orders.cc
 )

@@ -195,6 +195,23 @@ TEST_F(PalletdTest, VerifyPlanReplaysAPlanFromAnywhere) {
   ASSERT_TRUE(status.ok()) << status.error_message();
   EXPECT_EQ(response.verification().verdict(), v1::STABLE);
   EXPECT_EQ(response.verification().boxes_size(), planned.plan().placements_size());
+  EXPECT_THAT(response.violations(), ::testing::IsEmpty());
+
+  // The same plan against an order with tighter limits: the replay still
+  // says STABLE, and each broken limit is a violation.
+  request.mutable_order()->mutable_pallet()->set_max_load_weight_kg(1);
+  for (v1::Item& item : *request.mutable_order()->mutable_items()) {
+    item.set_max_load_on_top_kg(0.001);
+  }
+  request.mutable_order()->mutable_items(0)->set_quantity(1);
+  grpc::ClientContext again;
+  ASSERT_TRUE(stub_->VerifyPlan(&again, request, &response).ok());
+  EXPECT_EQ(response.verification().verdict(), v1::STABLE);
+  EXPECT_THAT(response.violations(),
+              ::testing::Contains(::testing::HasSubstr("pallet: the plan weighs")));
+  EXPECT_THAT(response.violations(), ::testing::Contains(::testing::HasSubstr("limit 0.001 kg")));
+  EXPECT_THAT(response.violations(),
+              ::testing::Contains(::testing::HasSubstr(", ordered 1")));
 }
 
 TEST_F(PalletdTest, VerifyPlanFindsAnOverhangingBoxUnstable) {
