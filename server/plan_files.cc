@@ -33,11 +33,13 @@ absl::Status InFile(const std::string& path, const absl::Status& s) {
 
 }  // namespace
 
-absl::Status ParseJson(absl::string_view json, absl::string_view source,
-                       google::protobuf::Message* message) {
+namespace {
+
+absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore_unknown,
+                   google::protobuf::Message* message) {
   message->Clear();
   google::protobuf::util::JsonParseOptions options;
-  options.ignore_unknown_fields = false;
+  options.ignore_unknown_fields = ignore_unknown;
   const auto status = google::protobuf::util::JsonStringToMessage(
       google::protobuf::StringPiece(json.data(), json.size()), message, options);
   if (!status.ok()) {
@@ -46,6 +48,21 @@ absl::Status ParseJson(absl::string_view json, absl::string_view source,
                                                    " (JSON): ", std::string(status.message())));
   }
   return absl::OkStatus();
+}
+
+}  // namespace
+
+absl::Status ParseJson(absl::string_view json, absl::string_view source,
+                       google::protobuf::Message* message) {
+  return Parse(json, source, /*ignore_unknown=*/false, message);
+}
+
+absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan) {
+  ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
+  const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
+  if (strict.ok()) return std::string();
+  RETURN_IF_ERROR(Parse(text, path, /*ignore_unknown=*/true, plan));
+  return std::string(strict.message());
 }
 
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {

@@ -3,7 +3,9 @@
 // palletplan.v1.PlanPalletRequest, a plan file a palletplan.v1.Plan.
 //
 // Reading rejects unknown fields and malformed JSON with INVALID_ARGUMENT
-// naming the file; a file that cannot be opened is NOT_FOUND. Writing prints
+// naming the file (a misspelt limit in an order must not be dropped
+// silently); a file that cannot be opened is NOT_FOUND. A plan from another
+// planner (ReadForeignPlanFile) may carry fields of its own. Writing prints
 // every field (zeros included) so a file shows the whole shape.
 //
 // Thread safety: all functions are reentrant.
@@ -34,6 +36,11 @@ std::string ToJson(const google::protobuf::Message& message, bool pretty = true)
 // `path` and renames it, so a reader never sees half a file.
 absl::Status ReadJsonFile(const std::string& path, google::protobuf::Message* message);
 absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Message& message);
+
+// A plan file from any planner, for VerifyPlan: unknown fields are ignored
+// (other planners add their own). Returns "" or, when fields were ignored,
+// the strict reader's message naming the first, for a warning.
+absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
 
 // An order file with its options.
 absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path);

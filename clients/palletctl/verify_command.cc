@@ -30,8 +30,11 @@ struct VerifyArgs {
 
 int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   v1::VerifyPlanRequest request;
-  if (absl::Status read = ReadJsonFile(args.plan_path, request.mutable_plan()); !read.ok()) {
-    return ReportLocalError(global, "cannot read plan", read, kInvalidInput);
+  absl::StatusOr<std::string> ignored = ReadForeignPlanFile(args.plan_path, request.mutable_plan());
+  if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
+  if (!ignored->empty()) {
+    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (the first: " << *ignored
+              << ")\n";
   }
   absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);
   if (!order.ok()) {

@@ -152,6 +152,32 @@ TEST(PlanFiles, UnknownFieldIsRejectedNamingTheFile) {
   std::remove(path.c_str());
 }
 
+// A plan from another planner carries its own fields; they are ignored, and
+// named for a warning. Broken JSON is still an error.
+TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
+  const std::string path = WriteText("foreign.json", R"({"planner": "other", "placements": [
+      {"sku": "A", "x_mm": 0, "y_mm": 0, "z_mm": 0, "size_x_mm": 400, "size_y_mm": 300,
+       "size_z_mm": 200, "pick_point": "suction"}]})");
+  v1::Plan plan;
+  absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, &plan);
+  ASSERT_TRUE(ignored.ok()) << ignored.status();
+  EXPECT_THAT(*ignored, HasSubstr("pick_point"));  // the first one the parser met
+  ASSERT_EQ(plan.placements_size(), 1);
+  EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
+  std::remove(path.c_str());
+
+  const std::string own = WriteText("own.json", R"({"placements": [{"sku": "A"}]})");
+  ignored = ReadForeignPlanFile(own, &plan);
+  ASSERT_TRUE(ignored.ok());
+  EXPECT_EQ(*ignored, "");
+  std::remove(own.c_str());
+
+  const std::string broken = WriteText("foreign_broken.json", R"({"placements": [)");
+  EXPECT_EQ(ReadForeignPlanFile(broken, &plan).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  std::remove(broken.c_str());
+}
+
 TEST(PlanFiles, UnknownEnumNameIsRejected) {
   const std::string path = WriteText(
       "enum.json",
