@@ -7,7 +7,7 @@ find_package(gRPC CONFIG REQUIRED)
 find_package(spdlog CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 
-add_library(palletplan_convert convert.cc plan_files.cc)
+add_library(palletplan_convert convert.cc plan_files.cc request_checks.cc)
 add_library(palletplan::convert ALIAS palletplan_convert)
 target_include_directories(palletplan_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(palletplan_convert PUBLIC
@@ -33,7 +33,6 @@ if(TARGET palletplan_pipeline)
     call_runner.cc
     pallet_service.cc
     plan_pallet_handler.cc
-    request_checks.cc
     request_log.cc
     sequence_plan_handler.cc
     server.cc

@@ -15,7 +15,7 @@ absl::Status HandlePlanPallet(const ServiceEnv& env, const CallContext& call,
                               const v1::PlanPalletRequest& request,
                               v1::PlanPalletResponse* response, RequestLog* log) {
   log->order_id = request.order_id().substr(0, kMaxIdLength);
-  RETURN_IF_ERROR(CheckOrderStrings(request, ""));
+  RETURN_IF_ERROR(CheckOrderRequest(request, ""));
   ASSIGN_OR_RETURN(const Order order, BuildOrder(FromProto(request), env.options.order_limits()));
   log->boxes = order.total_boxes();
   ASSIGN_OR_RETURN(const RequestOptions options,

@@ -4,7 +4,8 @@
 
 namespace palletplan {
 
-absl::Status CheckOrderStrings(const v1::PlanPalletRequest& order, absl::string_view prefix) {
+absl::Status CheckOrderRequest(const v1::PlanPalletRequest& order, absl::string_view prefix) {
+  if (!order.has_pallet()) return absl::InvalidArgumentError(absl::StrCat(prefix, "pallet: required"));
   if (order.order_id().size() > kMaxIdLength) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "order_id: at most ", kMaxIdLength,
                                                    " bytes, got ", order.order_id().size()));

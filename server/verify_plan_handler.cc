@@ -30,7 +30,7 @@ absl::Status HandleVerifyPlan(const ServiceEnv& env, const CallContext& call,
         absl::StrCat("plan.placements: at most ", env.options.max_boxes, " boxes per plan, got ",
                      request.plan().placements_size()));
   }
-  RETURN_IF_ERROR(CheckOrderStrings(request.order(), "order."));
+  RETURN_IF_ERROR(CheckOrderRequest(request.order(), "order."));
   absl::StatusOr<Order> order =
       BuildOrder(FromProto(request.order()), env.options.order_limits());
   if (!order.ok()) return WithFieldPrefix(order.status(), "order.");

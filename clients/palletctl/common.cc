@@ -19,6 +19,27 @@ const char kExitCodeHelp[] =
     "  5  server unreachable (UNAVAILABLE), deadline exceeded, or NOT_SERVING\n"
     "  6  server busy or over a limit (RESOURCE_EXHAUSTED): retry later or split\n";
 
+namespace {
+
+CLI::Validator NumberCheck(const std::string& rule, bool (*ok)(double)) {
+  return CLI::Validator(
+      [rule, ok](std::string& text) -> std::string {
+        double v = 0;
+        if (!CLI::detail::lexical_cast(text, v) || !ok(v)) return "must be " + rule + ", got " + text;
+        return "";
+      },
+      "NUMBER " + rule);
+}
+
+}  // namespace
+
+CLI::Validator Positive() {
+  return NumberCheck("> 0", [](double v) { return v > 0; });
+}
+CLI::Validator NonNegative() {
+  return NumberCheck(">= 0", [](double v) { return v >= 0; });
+}
+
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(64 << 20);

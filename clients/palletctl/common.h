@@ -58,6 +58,11 @@ struct Command {
 // to run and is filled before it.
 using RegisterFn = Command (*)(CLI::App& root, const GlobalOptions& global);
 
+// CLI11 checks of a number flag with a short message ("must be > 0, got
+// -1"; CLI11's own print the double range's bound in 300 digits).
+CLI::Validator Positive();
+CLI::Validator NonNegative();
+
 // A channel to `global.server` (insecure; 64 MiB message limit).
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global);
 

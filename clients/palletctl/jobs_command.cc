@@ -9,6 +9,8 @@
 //                                    SUCCEEDED, FAILED, CANCELLED)
 //   palletctl watch JOB_ID           follows the job until it ends
 //   palletctl cancel JOB_ID          prints the state after the request
+//                                    (CANCELLING for a running job: it
+//                                    stops within 200 ms)
 //   palletctl result JOB_ID [-o F]   the plan (JSON) to F or stdout
 //   palletctl list [--state S]... [--client C] [--limit N]
 //

@@ -84,7 +84,7 @@ int Main(int argc, char** argv) {
       ->check(CLI::Validator(CheckServerAddress, "HOST:PORT"));
   app.add_option("--deadline", global.deadline_s,
                  "deadline of the call, s (default: plan 600, verify 300, health 5)")
-      ->check(CLI::PositiveNumber);
+      ->check(Positive());
   app.add_flag("--json", global.json,
                "machine output: one JSON document on stdout instead of the summary");
 

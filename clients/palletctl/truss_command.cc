@@ -141,7 +141,7 @@ Command RegisterTrussCommand(CLI::App& root, const GlobalOptions& global) {
       ->check(CLI::IsMember({"STACK_FIRST", "FLOOR_FIRST"}));
   sub->add_option("--buffer-capacity", args->buffer_capacity,
                   "buffer bin size in parts (0 = unlimited)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(NonNegative());
   return {sub, [&global, args] { return RunTruss(global, *args); }};
 }
 

@@ -318,6 +318,7 @@ void JobRunner::RunOne(Job job) {
   } else if (r->cancel) {
     JobOutcome o;
     o.state = JobState::kCancelled;
+    o.progress = last;
     if (out.ok()) o.result = std::move(*out);
     written = store_->Finish(job.id, options_.worker_id, r->attempts, o);
     final_update = JobUpdate{0, JobState::kCancelled, last, absl::OkStatus(), r->attempts};
@@ -329,12 +330,14 @@ void JobRunner::RunOne(Job job) {
   } else if (out.ok()) {
     JobOutcome o;
     o.state = JobState::kSucceeded;
+    o.progress = last;
     o.result = std::move(*out);
     written = store_->Finish(job.id, options_.worker_id, r->attempts, o);
     final_update = JobUpdate{0, JobState::kSucceeded, last, absl::OkStatus(), r->attempts};
   } else {
     JobOutcome o;
     o.state = JobState::kFailed;
+    o.progress = last;
     o.error = out.status();
     written = store_->Finish(job.id, options_.worker_id, r->attempts, o);
     final_update = JobUpdate{0, JobState::kFailed, last, out.status(), r->attempts};

@@ -60,6 +60,9 @@ struct JobOutcome {
   JobState state = JobState::kSucceeded;  // SUCCEEDED, FAILED or CANCELLED
   absl::Status error;                     // FAILED: the error (not OK)
   std::optional<std::string> result;      // stored when set
+  // The last progress reported, stored with phase DONE when set (the
+  // periodic saves may be behind it); unset: the stored one, phase DONE.
+  std::optional<JobProgress> progress;
 };
 
 struct ListFilter {

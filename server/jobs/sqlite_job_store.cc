@@ -566,8 +566,9 @@ absl::Status SqliteJobStore::Finish(const std::string& id, const std::string& wo
   const std::string sql = absl::StrCat(
       "UPDATE jobs SET state = ?4, error_code = ?5, error_message = ?6, ",
       outcome.result ? "result = ?7, " : "",
-      "finished_ms = ?8, updated_ms = ?8, lease_owner = '', lease_expires_ms = 0, "
-      "progress = json_set(progress, '$.phase', 'DONE') "
+      "finished_ms = ?8, updated_ms = ?8, lease_owner = '', lease_expires_ms = 0, ",
+      outcome.progress ? "progress = json_set(?9, '$.phase', 'DONE') "
+                       : "progress = json_set(progress, '$.phase', 'DONE') ",
       "WHERE id = ?1 AND state = 'RUNNING' AND lease_owner = ?2 AND attempts = ?3");
   Stmt u(writer_, sql.c_str());
   RETURN_IF_ERROR(u.prepared());
@@ -579,6 +580,7 @@ absl::Status SqliteJobStore::Finish(const std::string& id, const std::string& wo
       .Bind(6, std::string(error.message()))
       .Bind(8, Now());
   if (outcome.result) u.BindBlob(7, *outcome.result);
+  if (outcome.progress) u.Bind(9, ProgressToJson(*outcome.progress));
   if (u.Step() != SQLITE_DONE) return SqliteError(writer_, "finish job");
   if (sqlite3_changes(writer_) != 1) return LeaseLost(id, worker, attempt);
   return absl::OkStatus();

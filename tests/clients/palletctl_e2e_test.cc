@@ -323,6 +323,10 @@ TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
   EXPECT_EQ(port.exit_code, kUsage);
   EXPECT_NE(port.err.find("port of 1-65535"), std::string::npos) << port.err;
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "health", "--server", "localhost"}).exit_code, kUsage);
+  const RunResult deadline = RunCommand({PALLETCTL_PATH, "health", "--deadline", "-1"});
+  EXPECT_EQ(deadline.exit_code, kUsage);
+  EXPECT_NE(deadline.err.find("--deadline: must be > 0, got -1"), std::string::npos)
+      << deadline.err;
 }
 
 TEST_F(PalletctlTest, BadCommandLineWithJsonPrintsTheErrorAsJson) {

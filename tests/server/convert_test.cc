@@ -147,6 +147,15 @@ TEST(ConvertOptions, BaseValuesAreKeptWhenAbsent) {
   EXPECT_EQ(o->pipeline.beam.k_max, 7);
 }
 
+// The default step (0.05 g) under a smaller maximum is one level: the maximum.
+TEST(ConvertOptions, TheDefaultTransportStepShrinksToASmallerMaximum) {
+  v1::PlanOptions p;
+  p.mutable_replay()->set_transport_max_g(0.03);
+  absl::StatusOr<RequestOptions> o = FromProto(p);
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_DOUBLE_EQ(o->pipeline.replay.transport_step_g, 0.03);
+}
+
 TEST(ConvertOptions, BadRealOptionsNameTheField) {
   struct Case {
     void (*set)(v1::PlanOptions*);
@@ -163,6 +172,11 @@ TEST(ConvertOptions, BadRealOptionsNameTheField) {
        "options.time_limit_s"},
       {[](v1::PlanOptions* p) { p->mutable_replay()->set_friction(0); },
        "options.replay.friction"},
+      {[](v1::PlanOptions* p) {
+         p->mutable_replay()->set_transport_max_g(0.2);
+         p->mutable_replay()->set_transport_step_g(0.3);
+       },
+       "options.replay.transport_step_g"},
       {[](v1::PlanOptions* p) { p->set_robot_model(static_cast<v1::RobotModel>(9)); },
        "options.robot_model"},
       {[](v1::PlanOptions* p) { p->set_density_bounds(static_cast<v1::DensityBounds>(7)); },

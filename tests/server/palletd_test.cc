@@ -326,6 +326,8 @@ INSTANTIATE_TEST_SUITE_P(
                    r->mutable_pallet()->set_width_mm(std::numeric_limits<double>::infinity());
                  },
                  grpc::StatusCode::INVALID_ARGUMENT, "pallet.width_mm"},
+        BadOrder{"NoPallet", [](v1::PlanPalletRequest* r) { r->clear_pallet(); },
+                 grpc::StatusCode::INVALID_ARGUMENT, "pallet: required"},
         BadOrder{"ZeroPalletHeight",
                  [](v1::PlanPalletRequest* r) { r->mutable_pallet()->set_max_load_height_mm(0); },
                  grpc::StatusCode::INVALID_ARGUMENT, "pallet.max_load_height_mm"},

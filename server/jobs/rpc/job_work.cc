@@ -1,5 +1,6 @@
 #include "server/jobs/rpc/job_work.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <optional>
@@ -11,16 +12,10 @@
 #include "planner/truss/truss_json.h"
 #include "planner/truss/truss_placer.h"
 #include "server/convert.h"
+#include "server/request_checks.h"
 
 namespace palletplan::jobs {
 namespace {
-
-constexpr size_t kMaxIdLength = 256;
-
-absl::Status Prefixed(const absl::Status& s, const char* prefix) {
-  if (s.ok()) return s;
-  return absl::Status(s.code(), absl::StrCat(prefix, s.message()));
-}
 
 struct PalletInput {
   Order order;
@@ -30,20 +25,11 @@ struct PalletInput {
 absl::StatusOr<PalletInput> BuildPallet(const v1::PlanPalletRequest& request,
                                         const JobWorkEnv& env) {
   constexpr const char* kPrefix = "job.pallet.";
-  if (request.order_id().size() > kMaxIdLength) {
-    return absl::InvalidArgumentError(absl::StrCat(kPrefix, "order_id: at most ", kMaxIdLength,
-                                                   " bytes, got ", request.order_id().size()));
-  }
-  for (int i = 0; i < request.items_size(); ++i) {
-    if (request.items(i).sku().size() > kMaxIdLength) {
-      return absl::InvalidArgumentError(absl::StrCat(kPrefix, "items[", i, "].sku: at most ",
-                                                     kMaxIdLength, " bytes"));
-    }
-  }
+  RETURN_IF_ERROR(CheckOrderRequest(request, kPrefix));
   absl::StatusOr<Order> order = BuildOrder(FromProto(request), env.order_limits);
-  if (!order.ok()) return Prefixed(order.status(), kPrefix);
+  if (!order.ok()) return WithFieldPrefix(order.status(), kPrefix);
   absl::StatusOr<RequestOptions> options = FromProto(request.options(), env.pipeline_defaults);
-  if (!options.ok()) return Prefixed(options.status(), kPrefix);
+  if (!options.ok()) return WithFieldPrefix(options.status(), kPrefix);
   return PalletInput{*std::move(order), *std::move(options)};
 }
 
@@ -52,9 +38,9 @@ absl::StatusOr<truss::TrussJob> BuildTruss(const v1::TrussJobSpec& spec) {
     return absl::InvalidArgumentError("job.truss.job_json: required (FORMATS.md truss job)");
   }
   absl::StatusOr<truss::RawTrussJob> raw = truss::ParseTrussJobJson(spec.job_json(), "job_json");
-  if (!raw.ok()) return Prefixed(raw.status(), "job.truss.");
+  if (!raw.ok()) return WithFieldPrefix(raw.status(), "job.truss.");
   absl::StatusOr<truss::TrussJob> job = truss::BuildTrussJob(*raw);
-  if (!job.ok()) return Prefixed(job.status(), "job.truss.");
+  if (!job.ok()) return WithFieldPrefix(job.status(), "job.truss.");
   return job;
 }
 
@@ -145,6 +131,9 @@ absl::StatusOr<std::string> RunTruss(const v1::TrussJobSpec& spec, StopToken sto
   // The bins' physics replay, as PlanTruss does it: a stop leaves the bins
   // not yet replayed NOT_RUN; a pre-check refusal is a placer bug.
   p.phase = "VERIFYING";
+  p.boxes_placed = static_cast<int>(std::count_if(
+      plan.parts.begin(), plan.parts.end(),
+      [](const truss::PartPlacement& part) { return part.status == truss::PartStatus::kInBin; }));
   progress(p);
   physics::TrussReplayParams replay;
   replay.threads = 1;  // one job, one worker thread

@@ -497,6 +497,14 @@ TEST_F(SqliteJobStoreTest, ProgressIsPersisted) {
   p.transport_g = 0.35;
   ASSERT_TRUE(store->UpdateProgress(id, "w", 1, p).ok());
   EXPECT_EQ(store->Get(id, false)->progress, p);
+
+  // Finish stores the last progress given (the periodic saves may lag it).
+  p.transport_g = 0.5;
+  JobOutcome done;
+  done.progress = p;
+  ASSERT_TRUE(store->Finish(id, "w", 1, done).ok());
+  p.phase = "DONE";
+  EXPECT_EQ(store->Get(id, false)->progress, p);
 }
 
 }  // namespace

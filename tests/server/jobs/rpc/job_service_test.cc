@@ -323,6 +323,13 @@ TEST_F(JobServiceTest, TrussJobReturnsReplayedBins) {
     EXPECT_FALSE(bin["parts"].empty());
     EXPECT_EQ(bin["verification"]["verdict"], "STABLE") << bin.dump();
   }
+  // Progress ends with the parts the placer put in bins.
+  int in_bin = 0;
+  for (const auto& part : plan["parts"]) in_bin += part["status"] == "IN_BIN";
+  EXPECT_GT(in_bin, 0);
+  EXPECT_EQ(events.back().progress().boxes_placed(), in_bin);
+  EXPECT_EQ(events.back().progress().boxes_total(), static_cast<int>(plan["parts"].size()));
+  EXPECT_EQ(job.progress().boxes_placed(), in_bin);  // and GetJob says the same
 }
 
 // The real work function, called directly (no throttle between it and the
