@@ -6,6 +6,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "google/protobuf/util/json_util.h"
 #include "planner/status.h"
@@ -43,9 +44,13 @@ absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore
   const auto status = google::protobuf::util::JsonStringToMessage(
       google::protobuf::StringPiece(json.data(), json.size()), message, options);
   if (!status.ok()) {
-    return absl::InvalidArgumentError(absl::StrCat(source, ": not a valid ",
-                                                   message->GetDescriptor()->full_name(),
-                                                   " (JSON): ", std::string(status.message())));
+    // Protobuf's text: "<path>: <what>", the path empty at the root, and for
+    // syntax errors a copy of the line with a caret below it: one line kept.
+    std::string what(status.message());
+    what = what.substr(0, what.find('\n'));
+    if (absl::StartsWith(what, ": ")) what = what.substr(2);
+    return absl::InvalidArgumentError(absl::StrCat(
+        source, ": not a valid ", message->GetDescriptor()->full_name(), " (JSON): ", what));
   }
   return absl::OkStatus();
 }

@@ -195,7 +195,14 @@ TEST(PlanFiles, MalformedJsonAndMissingFile) {
   ASSERT_FALSE(raw.ok());
   EXPECT_EQ(raw.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(raw.status().message(), HasSubstr(path));
+  EXPECT_THAT(std::string(raw.status().message()), ::testing::Not(HasSubstr("\n")));  // one line
   std::remove(path.c_str());
+
+  const std::string array = WriteText("array.json", "[1, 2]");
+  raw = ReadOrderFile(array);
+  ASSERT_FALSE(raw.ok());
+  EXPECT_THAT(raw.status().message(), HasSubstr("(JSON): Root element must be a message"));
+  std::remove(array.c_str());
 
   absl::StatusOr<RawOrder> missing = ReadOrderFile(TempPath("does_not_exist.json"));
   ASSERT_FALSE(missing.ok());
