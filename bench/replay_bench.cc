@@ -50,7 +50,7 @@ Plan GridPallet(int count, int64_t sx, int64_t sy, int64_t sz, int nx, int ny, b
   auto add = [&](int64_t x, int64_t y, int64_t z, int64_t len) {
     Placement p;
     p.seq = seq++;
-    p.sku = len == sx ? "B" : "H";
+    p.sku.assign(1, len == sx ? 'B' : 'H');
     p.box = Box{x, y, z, len, sy, sz};
     p.weight_g = len == sx ? weight_g : weight_g / 2;
     plan.placements.push_back(p);
