@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <map>
 #include <numeric>
 
@@ -51,12 +52,13 @@ double DepthInside(const std::vector<Point>& hull, const Point& p) {
   return depth;
 }
 
-bool OrientationAllowed(const CaseType& c, const Box& b) {
+bool OrientationAllowed(const CaseType& c, const Box& b, int64_t tolerance) {
+  auto near = [tolerance](int64_t a, int64_t b) { return std::llabs(a - b) <= tolerance; };
   for (int s = 0; s < 3; ++s) {
     if (!c.allowed_up[s]) continue;
     const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
-    if (b.size_z == u.h &&
-        ((b.size_x == u.a && b.size_y == u.b) || (b.size_x == u.b && b.size_y == u.a)))
+    if (near(b.size_z, u.h) && ((near(b.size_x, u.a) && near(b.size_y, u.b)) ||
+                                (near(b.size_x, u.b) && near(b.size_y, u.a))))
       return true;
   }
   return false;
@@ -96,7 +98,7 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
     auto t = type_of.find(pl[i].sku);
     if (t == type_of.end()) {
       errors.push_back(name(i) + ": unknown sku " + pl[i].sku);
-    } else if (!OrientationAllowed(order.case_types[t->second], b)) {
+    } else if (!OrientationAllowed(order.case_types[t->second], b, options.size_tolerance_mm)) {
       errors.push_back(name(i) + ": orientation not allowed for sku " + pl[i].sku);
     }
     total_weight += pl[i].weight_g;

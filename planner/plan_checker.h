@@ -21,6 +21,10 @@ struct CheckOptions {
   // With check_counts: only placed <= ordered, per sku (a plan from another
   // planner need not list what it left off).
   bool counts_at_most = false;
+  // Extents may differ from the case's sides by this much for the
+  // orientation check (VerifyPlan reads plans with 1 mm: BuildOrder rounds
+  // sides up to whole millimetres, another planner may not).
+  int64_t size_tolerance_mm = 0;
 };
 
 // Returns one human-readable line per violation; empty = plan is valid.

@@ -206,7 +206,8 @@ absl::StatusOr<physics::ReplayParams> FromProto(const v1::ReplayOptions& o,
                             "transport_step_g", {0, 2, true}, &p.transport_step_g));
   RETURN_IF_ERROR(ApplyReal(o.has_transport_hold_s(), o.transport_hold_s(), pre,
                             "transport_hold_s", {0, 10, true}, &p.transport_hold_s));
-  if (o.has_transport_step_g() && p.transport_step_g > p.transport_max_g) {
+  if (o.has_transport_step_g() && p.transport_test && p.transport_max_g > 0 &&
+      p.transport_step_g > p.transport_max_g) {
     return absl::InvalidArgumentError(
         absl::StrCat(pre, "transport_step_g: must be <= transport_max_g (", p.transport_max_g,
                      "), got ", p.transport_step_g));

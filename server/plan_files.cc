@@ -66,6 +66,8 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
   const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
   if (strict.ok()) return std::string();
+  // The lenient parser would also drop a misspelt enum value.
+  if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;
   RETURN_IF_ERROR(Parse(text, path, /*ignore_unknown=*/true, plan));
   return std::string(strict.message());
 }

@@ -52,6 +52,7 @@ absl::Status HandleVerifyPlan(const ServiceEnv& env, const CallContext& call,
   CheckOptions rules;
   rules.check_support = false;  // the replay's to judge
   rules.counts_at_most = true;  // the plan need not list what it left off
+  rules.size_tolerance_mm = 1;  // as FromProto read the extents
   for (std::string& v : CheckPlan(*order, plan, rules)) response->add_violations(std::move(v));
   return absl::OkStatus();
 }

@@ -170,6 +170,13 @@ ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
       reason = "bin " + bin.value("truss_id", std::string("?")) + ": " + v.value("reason", "");
     }
     code = *verdict == "STABLE" ? kOk : kNotStable;
+    if (!plan.is_object()) {
+      std::cerr << "palletctl: job " << job.job_id() << ": its truss plan is not JSON\n";
+      return kError;
+    }
+  } else {
+    std::cerr << "palletctl: job " << job.job_id() << " has no result\n";
+    return kError;
   }
   if (code != kOk) {
     std::cerr << "palletctl: job " << job.job_id() << ": the plan is " << *verdict

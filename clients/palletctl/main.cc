@@ -54,12 +54,19 @@ namespace {
 constexpr RegisterFn kCommands[] = {PALLETCTL_COMMANDS(PALLETCTL_ENTRY)};
 #undef PALLETCTL_ENTRY
 
-// CLI11 check of --server: HOST:PORT with a port of 1-65535 (gRPC would
-// wrap a larger one), or a unix: address.
+// CLI11 check of --server: [SCHEME:]HOST:PORT with a port of 1-65535 (gRPC
+// would wrap a larger one; an IPv6 host in brackets), or a unix: /
+// unix-abstract: address.
 std::string CheckServerAddress(const std::string& address) {
-  if (address.rfind("unix:", 0) == 0) return "";
+  if (address.rfind("unix:", 0) == 0 || address.rfind("unix-abstract:", 0) == 0) return "";
   const size_t colon = address.rfind(':');
   const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
+  const bool schemed = address.find("://") != std::string::npos ||
+                       address.rfind("ipv4:", 0) == 0 || address.rfind("ipv6:", 0) == 0;
+  const std::string host = colon == std::string::npos ? address : address.substr(0, colon);
+  if (!schemed && host.find(':') != std::string::npos && host.front() != '[') {
+    return "an IPv6 host goes in brackets, [::1]:50051, got \"" + address + "\"";
+  }
   if (port.empty() || port.size() > 5 ||
       !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
       std::stoi(port) < 1 || std::stoi(port) > 65535) {

@@ -1,7 +1,9 @@
 #include "clients/palletctl/summary.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "google/protobuf/util/json_util.h"
 
@@ -40,8 +42,14 @@ void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
   if (v.verdict() == v1::NOT_RUN) return;
   if (v.first_moved_index() >= 0) {
     out << "first mover:    box " << v.first_moved_index();
-    if (v.first_moved_index() < plan.placements_size()) {
-      const v1::Placement& p = plan.placements(v.first_moved_index());
+    // The replay counts boxes in seq order (BoxMotion.index); a plan file
+    // from elsewhere may list them in another.
+    std::vector<const v1::Placement*> by_seq;
+    for (const v1::Placement& p : plan.placements()) by_seq.push_back(&p);
+    std::stable_sort(by_seq.begin(), by_seq.end(),
+                     [](const v1::Placement* a, const v1::Placement* b) { return a->seq() < b->seq(); });
+    if (v.first_moved_index() < static_cast<int>(by_seq.size())) {
+      const v1::Placement& p = *by_seq[v.first_moved_index()];
       out << " (seq " << p.seq() << ", sku " << p.sku() << ")";
     }
     out << " at step " << v.first_moved_step() << "\n";
@@ -76,7 +84,12 @@ void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
 ExitCode ExitCodeForPlan(const v1::Plan& plan) {
   const v1::Verdict verdict = plan.verification().verdict();
   if (verdict == v1::STABLE) return kOk;
-  if (verdict == v1::NOT_RUN && plan.verification().not_requested()) return kOk;
+  // Not requested: the field, or (from a palletd before it) NOT_RUN without a
+  // stop, which only a replay switched off gives.
+  if (verdict == v1::NOT_RUN &&
+      (plan.verification().not_requested() || plan.verification().stopped() == v1::STOP_NONE)) {
+    return kOk;
+  }
   return kNotStable;
 }
 

@@ -14,7 +14,8 @@ namespace palletplan::palletctl {
 
 // Exit code for a plan that came back (from PlanPallet or a job): kOk when
 // STABLE, or NOT_RUN because the request switched verification off
-// (Verification.not_requested); kNotStable otherwise.
+// (Verification.not_requested, or NOT_RUN without a stop); kNotStable
+// otherwise.
 ExitCode ExitCodeForPlan(const palletplan::v1::Plan& plan);
 ExitCode ExitCodeForVerification(const palletplan::v1::Verification& verification);
 

@@ -33,7 +33,7 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   absl::StatusOr<std::string> ignored = ReadForeignPlanFile(args.plan_path, request.mutable_plan());
   if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
   if (!ignored->empty()) {
-    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (the first: " << *ignored
+    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (one: " << *ignored
               << ")\n";
   }
   absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);

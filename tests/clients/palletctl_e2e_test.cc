@@ -323,6 +323,15 @@ TEST_F(PalletctlTest, BadCommandLineExitsUsage) {
   EXPECT_EQ(port.exit_code, kUsage);
   EXPECT_NE(port.err.find("port of 1-65535"), std::string::npos) << port.err;
   EXPECT_EQ(RunCommand({PALLETCTL_PATH, "health", "--server", "localhost"}).exit_code, kUsage);
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "health", "--server", "::1"}).exit_code, kUsage);
+  // Forms gRPC takes pass the check (nothing listens there: unreachable).
+  for (const char* target : {"unix-abstract:palletplan-test-none", "dns:///127.0.0.1:1",
+                             "ipv4:127.0.0.1:1", "[::1]:1"}) {
+    EXPECT_EQ(RunCommand({PALLETCTL_PATH, "health", "--server", target, "--deadline", "2"})
+                  .exit_code,
+              kUnreachable)
+        << target;
+  }
   const RunResult deadline = RunCommand({PALLETCTL_PATH, "health", "--deadline", "-1"});
   EXPECT_EQ(deadline.exit_code, kUsage);
   EXPECT_NE(deadline.err.find("--deadline: must be > 0, got -1"), std::string::npos)

@@ -37,6 +37,40 @@ TEST(SummaryTest, TransportLineOfAFinishedTestHasNoNote) {
   EXPECT_EQ(out.str().find("cut short"), std::string::npos) << out.str();
 }
 
+// BoxMotion indices count placements in seq order; the plan file may list
+// them in another.
+TEST(SummaryTest, FirstMoverIsNamedBySeqOrder) {
+  v1::Plan plan;
+  for (auto [seq, sku] : {std::pair{2, "B"}, std::pair{1, "A"}}) {
+    v1::Placement* p = plan.add_placements();
+    p->set_seq(seq);
+    p->set_sku(sku);
+  }
+  v1::Verification v;
+  v.set_verdict(v1::UNSTABLE);
+  v.set_first_moved_index(1);  // the second put down: seq 2, B
+  std::ostringstream out;
+  PrintVerificationSummary(out, v, plan, 1.0);
+  EXPECT_NE(out.str().find("first mover:    box 1 (seq 2, sku B)"), std::string::npos)
+      << out.str();
+}
+
+TEST(SummaryTest, NotRunIsOkOnlyWhenVerificationWasOff) {
+  v1::Plan plan;
+  plan.mutable_verification()->set_verdict(v1::NOT_RUN);
+  plan.mutable_verification()->set_not_requested(true);
+  EXPECT_EQ(ExitCodeForPlan(plan), kOk);
+  // A palletd from before not_requested: NOT_RUN without a stop is the same.
+  plan.mutable_verification()->set_not_requested(false);
+  EXPECT_EQ(ExitCodeForPlan(plan), kOk);
+  // A stop (time limit, deadline) left the plan unverified.
+  plan.mutable_verification()->set_stopped(v1::STOP_DEADLINE);
+  EXPECT_EQ(ExitCodeForPlan(plan), kNotStable);
+  plan.mutable_verification()->set_verdict(v1::UNSTABLE);
+  plan.mutable_verification()->set_stopped(v1::STOP_NONE);
+  EXPECT_EQ(ExitCodeForPlan(plan), kNotStable);
+}
+
 TEST(SummaryTest, AnUnpackablePlanGivesTheSequencersNoteOnItsOwnLine) {
   v1::Plan plan;
   plan.set_robot_model(v1::ROBOT_ONE_SIDED);

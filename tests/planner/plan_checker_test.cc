@@ -96,6 +96,14 @@ TEST(CheckPlan, OrientationAndCountsAreFound) {
   plan.placements[1].box = {0, 0, 200, 400, 200, 300};  // on its side; only HEIGHT may be up
   EXPECT_THAT(CheckPlan(order, plan), ElementsAre(HasSubstr("orientation not allowed")));
 
+  // 1 mm off (another planner's fractional sizes, rounded the other way).
+  plan = ValidPlan();
+  plan.placements[2].box.size_x = 201;
+  EXPECT_THAT(CheckPlan(order, plan), ElementsAre(HasSubstr("orientation not allowed")));
+  CheckOptions tolerant;
+  tolerant.size_tolerance_mm = 1;
+  EXPECT_THAT(CheckPlan(order, plan, tolerant), IsEmpty());
+
   plan = ValidPlan();
   plan.placements.pop_back();  // T neither placed nor listed as unplaced
   EXPECT_THAT(CheckPlan(order, plan), ElementsAre(HasSubstr("sku T: 0 placed + unplaced")));

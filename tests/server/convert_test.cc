@@ -154,6 +154,13 @@ TEST(ConvertOptions, TheDefaultTransportStepShrinksToASmallerMaximum) {
   absl::StatusOr<RequestOptions> o = FromProto(p);
   ASSERT_TRUE(o.ok()) << o.status();
   EXPECT_DOUBLE_EQ(o->pipeline.replay.transport_step_g, 0.03);
+  // A step with the test off, or with no levels at all, is not checked.
+  p.mutable_replay()->set_transport_step_g(0.1);
+  p.mutable_replay()->set_transport_test(false);
+  EXPECT_TRUE(FromProto(p).ok());
+  p.mutable_replay()->set_transport_test(true);
+  p.mutable_replay()->set_transport_max_g(0);
+  EXPECT_TRUE(FromProto(p).ok());
 }
 
 TEST(ConvertOptions, BadRealOptionsNameTheField) {

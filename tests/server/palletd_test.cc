@@ -131,7 +131,8 @@ TEST_F(PalletdTest, ASecondServerCannotListenOnAPortInUse) {
 }
 
 TEST_F(PalletdTest, AListenAddressWithABadPortIsRejected) {
-  for (const char* listen : {"127.0.0.1:99999", "127.0.0.1", "127.0.0.1:http", "127.0.0.1:"}) {
+  for (const char* listen :
+       {"127.0.0.1:99999", "127.0.0.1", "127.0.0.1:http", "127.0.0.1:", "::1"}) {
     ServerOptions o = Options();
     o.listen = listen;
     const absl::StatusOr<std::unique_ptr<PalletServer>> s = PalletServer::Start(o);

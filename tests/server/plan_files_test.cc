@@ -161,7 +161,7 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
   v1::Plan plan;
   absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, &plan);
   ASSERT_TRUE(ignored.ok()) << ignored.status();
-  EXPECT_THAT(*ignored, HasSubstr("pick_point"));  // the first one the parser met
+  EXPECT_THAT(*ignored, HasSubstr("Cannot find field"));
   ASSERT_EQ(plan.placements_size(), 1);
   EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
   std::remove(path.c_str());
@@ -176,6 +176,12 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
   EXPECT_EQ(ReadForeignPlanFile(broken, &plan).status().code(),
             absl::StatusCode::kInvalidArgument);
   std::remove(broken.c_str());
+
+  // An unknown enum value is not a field of another planner: still an error.
+  const std::string side = WriteText("foreign_side.json",
+                                     R"({"other": 1, "placements": [{"sku": "A", "up": "TOP"}]})");
+  EXPECT_EQ(ReadForeignPlanFile(side, &plan).status().code(), absl::StatusCode::kInvalidArgument);
+  std::remove(side.c_str());
 }
 
 TEST(PlanFiles, UnknownEnumNameIsRejected) {
