@@ -160,9 +160,12 @@ ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
   } else if (job.result().has_truss()) {
     const nlohmann::json plan =
         nlohmann::json::parse(job.result().truss().plan_json(), nullptr, false);
+    if (!plan.is_object()) {
+      std::cerr << "palletctl: job " << job.job_id() << ": its truss plan is not JSON\n";
+      return kError;
+    }
     *verdict = "STABLE";
-    for (const nlohmann::json& bin : plan.is_object() ? plan.value("bins", nlohmann::json::array())
-                                                      : nlohmann::json::array()) {
+    for (const nlohmann::json& bin : plan.value("bins", nlohmann::json::array())) {
       const nlohmann::json v = bin.value("verification", nlohmann::json::object());
       const std::string bin_verdict = v.value("verdict", "NOT_RUN");
       if (bin_verdict == "STABLE" || *verdict == "UNSTABLE") continue;
@@ -170,10 +173,6 @@ ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
       reason = "bin " + bin.value("truss_id", std::string("?")) + ": " + v.value("reason", "");
     }
     code = *verdict == "STABLE" ? kOk : kNotStable;
-    if (!plan.is_object()) {
-      std::cerr << "palletctl: job " << job.job_id() << ": its truss plan is not JSON\n";
-      return kError;
-    }
   } else {
     std::cerr << "palletctl: job " << job.job_id() << " has no result\n";
     return kError;
