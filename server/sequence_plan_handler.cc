@@ -130,7 +130,15 @@ absl::Status HandleSequencePlan(const ServiceEnv& env, const CallContext& call,
     p->set_seq(static_cast<int>(k) + 1);
     p->set_approach(ToProto(seq.approach[pos]));
   }
-  if (changed) out->clear_verification();
+  // A new order makes the old replay's verdict stale: NOT_RUN until replayed.
+  if (changed) {
+    out->clear_verification();
+    out->mutable_verification()->set_verdict(v1::NOT_RUN);
+    out->mutable_verification()->set_reason(
+        "re-sequenced: the replay of the earlier loading order no longer applies");
+    out->mutable_verification()->set_first_moved_index(-1);
+    out->mutable_verification()->set_first_moved_step(-1);
+  }
   log->stacked = static_cast<long long>(seq.order.size());
   log->verdict = "ROBOT_PACKABLE";
   return absl::OkStatus();

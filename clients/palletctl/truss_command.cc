@@ -78,7 +78,8 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
   for (const v1::TrussBin& b : plan.bins()) {
     all_stable &= b.verification().verdict() == v1::STABLE;
   }
-  const ExitCode code = (all_stable || args.skip_replay) ? kOk : kNotStable;
+  const ExitCode code =
+      (all_stable || request.options().skip_replay()) ? kOk : kNotStable;
 
   if (global.json) {
     nlohmann::json out = {{"job_id", plan.job_id()},      {"parts", plan.parts_size()},

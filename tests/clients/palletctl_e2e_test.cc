@@ -301,6 +301,18 @@ TEST_F(PalletctlTest, JobsExitNotStableWhenTheirPlanIsNotStable) {
   EXPECT_EQ(out["verdict"], "NOT_RUN");
 }
 
+// skip_replay asked for in the job file, as with --skip-replay: NOT_RUN bins
+// are what was asked for, exit 0.
+TEST_F(PalletctlTest, TrussSkipReplayInTheJobFileExitsZero) {
+  std::ifstream in(std::string(PALLETPLAN_TEST_DATA) + "/truss/saw-01.json");
+  nlohmann::json job = nlohmann::json::parse(in);
+  job["options"]["skip_replay"] = true;
+  const std::string path = dir_ + "/skip.json";
+  std::ofstream(path) << job.dump();
+  const RunResult r = Ctl({"truss", path});
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+}
+
 TEST_F(PalletctlTest, HealthIsServing) {
   const RunResult r = Ctl({"health"});
   EXPECT_EQ(r.exit_code, kOk) << r.err;
