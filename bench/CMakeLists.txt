@@ -8,7 +8,7 @@ target_link_libraries(palletbench PRIVATE palletplan::pipeline palletplan::conve
 target_link_libraries(palletbench PRIVATE palletplan_truss_run)  # truss jobs
 
 add_executable(replay_bench replay_bench.cc)
-target_link_libraries(replay_bench PRIVATE palletplan::physics nlohmann_json::nlohmann_json)
+target_link_libraries(replay_bench PRIVATE palletplan::physics palletplan::convert)
 
 add_executable(sequence_bench sequence_bench.cc)
 target_link_libraries(sequence_bench PRIVATE palletplan::sequence)

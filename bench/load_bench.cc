@@ -26,6 +26,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -65,7 +66,8 @@ class PalletdProcess {
   bool Start(const std::string& path, const std::vector<std::string>& extra) {
     int fds[2];
     if (pipe(fds) != 0) return false;
-    std::vector<std::string> argv = {path, "--listen", "127.0.0.1:0"};
+    // PlanPallet only: no job store to create in the working directory.
+    std::vector<std::string> argv = {path, "--listen", "127.0.0.1:0", "--no-jobs"};
     argv.insert(argv.end(), extra.begin(), extra.end());
     std::vector<char*> args;
     for (std::string& a : argv) args.push_back(a.data());
@@ -76,8 +78,14 @@ class PalletdProcess {
     posix_spawn_file_actions_adddup2(&actions, fds[1], 1);
     posix_spawn_file_actions_addclose(&actions, fds[0]);
     posix_spawn_file_actions_addclose(&actions, fds[1]);
-    // palletd's log (stderr): one line per request; keep it out of the report.
-    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
+    // palletd's log (stderr): one line per request; kept out of the report,
+    // in a file shown when palletd does not start.
+    char log[] = "/tmp/load_bench_palletd.XXXXXX";
+    const int log_fd = mkstemp(log);
+    if (log_fd < 0) return false;
+    close(log_fd);
+    log_path_ = log;
+    posix_spawn_file_actions_addopen(&actions, 2, log, O_WRONLY | O_TRUNC, 0);
     const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     close(fds[1]);
@@ -120,6 +128,16 @@ class PalletdProcess {
     }
     if (stdout_fd_ >= 0) close(stdout_fd_);
     stdout_fd_ = -1;
+    if (!log_path_.empty()) std::remove(log_path_.c_str());
+    log_path_.clear();
+  }
+
+  // What palletd wrote to stderr (its log).
+  std::string Log() const {
+    std::ifstream in(log_path_);
+    std::stringstream text;
+    text << in.rdbuf();
+    return text.str();
   }
 
   int port() const { return port_; }
@@ -128,6 +146,7 @@ class PalletdProcess {
   pid_t pid_ = -1;
   int stdout_fd_ = -1;
   int port_ = 0;
+  std::string log_path_;
 };
 
 double Percentile(std::vector<double> v, double q) {
@@ -213,7 +232,8 @@ int Main(int argc, char** argv) {
   PalletdProcess palletd;
   if (server.empty()) {
     if (!palletd.Start(palletd_path, palletd_args)) {
-      std::cerr << "load_bench: palletd did not start (" << palletd_path << ")\n";
+      std::cerr << "load_bench: palletd did not start (" << palletd_path << "); its log:\n"
+                << palletd.Log();
       return 2;
     }
     server = "127.0.0.1:" + std::to_string(palletd.port());

@@ -26,13 +26,18 @@
 #include <string>
 #include <vector>
 
-#include "nlohmann/json.hpp"
 #include "physics/replay.h"
 #include "planner/plan.h"
+#include "server/plan_files.h"
 
 namespace {
 
 using palletplan::Box;
+using palletplan::BuildOrder;
+using palletplan::Order;
+using palletplan::RawOrder;
+using palletplan::ReadOrderFile;
+using palletplan::ReadPlanFile;
 using palletplan::Placement;
 using palletplan::Plan;
 namespace physics = palletplan::physics;
@@ -94,41 +99,19 @@ Plan CaseUnderHeavyBox(int64_t case_g) {
   return plan;
 }
 
+// A plan file against its order file, read as palletd reads them (masses
+// and limits from the order); false, with the error printed, when either is
+// bad.
 bool ReadPlan(const std::string& plan_path, const std::string& order_path, Plan* plan) {
-  std::ifstream pf(plan_path), of(order_path);
-  if (!pf || !of) {
-    std::fprintf(stderr, "cannot open %s or %s\n", plan_path.c_str(), order_path.c_str());
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(order_path);
+  absl::StatusOr<Order> order = raw.ok() ? BuildOrder(*raw) : absl::StatusOr<Order>(raw.status());
+  absl::StatusOr<Plan> read = order.ok() ? ReadPlanFile(plan_path, *order)
+                                         : absl::StatusOr<Plan>(order.status());
+  if (!read.ok()) {
+    std::fprintf(stderr, "replay_bench: %s\n", std::string(read.status().message()).c_str());
     return false;
   }
-  const nlohmann::json pj = nlohmann::json::parse(pf, nullptr, false);
-  const nlohmann::json oj = nlohmann::json::parse(of, nullptr, false);
-  if (pj.is_discarded() || oj.is_discarded()) {
-    std::fprintf(stderr, "bad JSON in %s or %s\n", plan_path.c_str(), order_path.c_str());
-    return false;
-  }
-  std::map<std::string, double> weight_kg;
-  for (const auto& item : oj.value("items", nlohmann::json::array())) {
-    weight_kg[item.value("sku", "")] = item.value("weight_kg", 0.0);
-  }
-  const auto& pal = pj.contains("pallet") ? pj["pallet"] : oj["pallet"];
-  plan->order_id = pj.value("order_id", "");
-  plan->pallet.length_mm = static_cast<int64_t>(pal.value("length_mm", 0.0));
-  plan->pallet.width_mm = static_cast<int64_t>(pal.value("width_mm", 0.0));
-  plan->pallet.max_load_height_mm = static_cast<int64_t>(pal.value("max_load_height_mm", 0.0));
-  for (const auto& p : pj.value("placements", nlohmann::json::array())) {
-    Placement pl;
-    pl.seq = p.value("seq", 0);
-    pl.sku = p.value("sku", "");
-    pl.box = Box{static_cast<int64_t>(p.value("x_mm", 0.0)),
-                 static_cast<int64_t>(p.value("y_mm", 0.0)),
-                 static_cast<int64_t>(p.value("z_mm", 0.0)),
-                 static_cast<int64_t>(p.value("size_x_mm", 0.0)),
-                 static_cast<int64_t>(p.value("size_y_mm", 0.0)),
-                 static_cast<int64_t>(p.value("size_z_mm", 0.0))};
-    const double kg = p.contains("weight_kg") ? p.value("weight_kg", 0.0) : weight_kg[pl.sku];
-    pl.weight_g = static_cast<int64_t>(kg * 1000 + 0.5);
-    plan->placements.push_back(pl);
-  }
+  *plan = *std::move(read);
   return true;
 }
 
@@ -140,7 +123,9 @@ double ThreadCpuSeconds() {
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
-void Run(const std::string& name, const Plan& plan, const physics::ReplayParams& params,
+// Prints the replay's figures; false when the replay's pre-checks reject the
+// plan.
+bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams& params,
          int reps) {
   std::vector<double> walls, cpus;
   physics::StabilityReport last;
@@ -150,7 +135,7 @@ void Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
     cpus.push_back(ThreadCpuSeconds() - cpu0);
     if (!report.ok()) {
       std::printf("%-28s rejected: %s\n", name.c_str(), std::string(report.status().message()).c_str());
-      return;
+      return false;
     }
     walls.push_back(report->wall_s);
     last = *report;
@@ -168,6 +153,7 @@ void Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   if (last.verdict == physics::Verdict::kUnstable) std::printf("    reason: %s\n", last.reason.c_str());
   for (const auto& t : last.transport)
     std::printf("    transport %s: %s\n", t.direction.c_str(), t.reason.c_str());
+  return true;
 }
 
 }  // namespace
@@ -229,10 +215,11 @@ int main(int argc, char** argv) {
       if (want(name)) Run(name, CaseUnderHeavyBox(g), to045, reps);
     }
   }
+  bool all_ran = true;
   for (size_t i = 0; i + 1 < files.size(); i += 2) {
     Plan plan;
     if (!ReadPlan(files[i], files[i + 1], &plan)) return 1;
-    Run(files[i], plan, params, reps);
+    all_ran &= Run(files[i], plan, params, reps);
   }
-  return 0;
+  return all_ran ? 0 : 1;
 }

@@ -118,14 +118,27 @@ int main(int argc, char** argv) {
   using namespace palletplan::sequence;
   int n = 1728, repeat = 5;
   unsigned seed = 1;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (!std::strcmp(argv[i], "--boxes")) n = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--repeat")) repeat = std::atoi(argv[i + 1]);
-    else if (!std::strcmp(argv[i], "--seed")) seed = static_cast<unsigned>(std::atoi(argv[i + 1]));
-    else {
-      std::fprintf(stderr, "usage: sequence_bench [--boxes N] [--repeat R] [--seed S]\n");
+  const char* usage = "usage: sequence_bench [--boxes N >= 2] [--repeat R >= 1] [--seed S]\n";
+  for (int i = 1; i < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("%s", usage);
+      return 0;
+    }
+    const bool known = !std::strcmp(argv[i], "--boxes") || !std::strcmp(argv[i], "--repeat") ||
+                       !std::strcmp(argv[i], "--seed");
+    if (!known || i + 1 >= argc) {
+      std::fprintf(stderr, "sequence_bench: %s %s\n%s", argv[i],
+                   known ? "needs a value" : "is not an option", usage);
       return 2;
     }
+    const int v = std::atoi(argv[i + 1]);
+    if (!std::strcmp(argv[i], "--boxes")) n = v;
+    else if (!std::strcmp(argv[i], "--repeat")) repeat = v;
+    else seed = static_cast<unsigned>(v);
+  }
+  if (n < 2 || repeat < 1) {
+    std::fprintf(stderr, "sequence_bench: --boxes must be >= 2 and --repeat >= 1\n%s", usage);
+    return 2;
   }
   std::mt19937 rng(seed);
   struct Instance {
@@ -161,7 +174,8 @@ int main(int argc, char** argv) {
   for (int limit : {FilterOptions{}.max_exact_boxes, -1}) {
     for (RobotModel robot : {RobotModel::kOneSided, RobotModel::kMultiSided}) {
       const auto filter = RobotPackableFilter(robot, {.max_exact_boxes = limit});
-      for (size_t m : {size_t{100}, boxes.size() / 2, boxes.size() - 1}) {
+      for (size_t m : {std::min<size_t>(100, boxes.size() - 1), boxes.size() / 2,
+                       boxes.size() - 1}) {
         const std::vector<Box> placed(boxes.begin(), boxes.begin() + m);
         std::mt19937 crng(7);
         constexpr int kCandidates = 200;
