@@ -1,6 +1,7 @@
 #include "physics/truss_replay.h"
 
 #include <algorithm>
+#include <cmath>
 #include <atomic>
 #include <thread>
 
@@ -25,7 +26,16 @@ Scene TrussBinScene(const truss::TrussJob& job, const truss::TrussPlan& plan, in
     scene.bodies.push_back(
         SceneBody{p.part_id, p.box, job.parts[p.part_index].weight_g / 1000.0});
   }
-  scene.envelope = Box{-L / 2, 0, 0, 2 * L, W, 10000};
+  // Where the placer's rules let a part be: a part of length up to
+  // L / min_inside_fraction (longer ones are not placed) overhangs an end by
+  // at most (1 - fraction) of its length; at most max_layers parts high,
+  // none thicker than the job's thickest part.
+  const double f = job.params.min_inside_fraction;
+  const auto overhang = static_cast<int64_t>(std::ceil((1 - f) / f * static_cast<double>(L))) + 1;
+  int64_t thickest = 0;
+  for (const truss::TrussPart& part : job.parts) thickest = std::max(thickest, part.thickness_mm);
+  scene.envelope = Box{-overhang, 0, 0, L + 2 * overhang, W,
+                       std::max<int64_t>(1, job.params.max_layers) * thickest + 1};
   return scene;
 }
 

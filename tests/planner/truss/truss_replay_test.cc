@@ -74,6 +74,20 @@ TEST(TrussReplayTest, BadSceneIsAnError) {
   EXPECT_EQ(floating.bins[0].verification.verdict, "NOT_RUN");
 }
 
+// The scene's envelope follows the job's rules: with 40 % inside allowed, a
+// part may overhang by 60 % of its length, more than the 2/3 rule's half bin.
+TEST(TrussReplayTest, TheEnvelopeFollowsTheJobsInsideFraction) {
+  TrussJob job = Build(Raw(3000, 600, {P("T1", "LWM1", 4000)}));
+  job.params.min_inside_fraction = 0.4;
+  TrussPlan plan = OnePart(job, 3000 - 1600);  // 1600 mm inside, 2400 mm out
+  const absl::Status s = physics::VerifyTrussPlan(job, &plan);
+  EXPECT_TRUE(s.ok()) << s;
+  EXPECT_NE(plan.bins[0].verification.verdict, "NOT_RUN");
+  const physics::Scene scene = physics::TrussBinScene(job, plan, 0);
+  EXPECT_LE(scene.envelope.x, -4500);  // (1 - 0.4) / 0.4 of the bin's length
+  EXPECT_GE(scene.envelope.max_x(), 3000 + 4500);
+}
+
 class SawReplayTest : public ::testing::TestWithParam<const char*> {};
 
 TEST_P(SawReplayTest, EveryBinStable) {
