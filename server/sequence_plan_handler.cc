@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <utility>
 #include <optional>
 #include <string>
 #include <variant>
@@ -41,6 +43,13 @@ absl::Status ToBoxes(const v1::Plan& plan, std::vector<Box>* boxes, std::vector<
     RETURN_IF_ERROR(CheckValue(p.x_mm(), i, "x_mm", false));
     RETURN_IF_ERROR(CheckValue(p.y_mm(), i, "y_mm", false));
     RETURN_IF_ERROR(CheckValue(p.z_mm(), i, "z_mm", false));
+    for (const auto& [v, field] : {std::pair{p.x_mm(), "x_mm"}, std::pair{p.y_mm(), "y_mm"},
+                                   std::pair{p.z_mm(), "z_mm"}}) {
+      if (v < 0) {
+        return absl::InvalidArgumentError(absl::StrCat("plan.placements[", i, "].", field,
+                                                       ": must be >= 0 (on the pallet), got ", v));
+      }
+    }
     RETURN_IF_ERROR(CheckValue(p.size_x_mm(), i, "size_x_mm", true));
     RETURN_IF_ERROR(CheckValue(p.size_y_mm(), i, "size_y_mm", true));
     RETURN_IF_ERROR(CheckValue(p.size_z_mm(), i, "size_z_mm", true));
@@ -62,6 +71,30 @@ absl::Status ToBoxes(const v1::Plan& plan, std::vector<Box>* boxes, std::vector<
       if (Interpenetrate(by_index[i], by_index[j]))
         return absl::InvalidArgumentError(
             absl::StrCat("plan.placements[", i, "] and plan.placements[", j, "]: boxes overlap"));
+  // On the pallet, when the plan says which (its deck from 0 to length, width).
+  const v1::Pallet& pallet = plan.pallet();
+  for (int i = 0; i < n; ++i) {
+    const Box& b = by_index[i];
+    if ((pallet.length_mm() > 0 && b.max_x() > std::llround(pallet.length_mm())) ||
+        (pallet.width_mm() > 0 && b.max_y() > std::llround(pallet.width_mm()))) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "plan.placements[", i, "]: reaches past the pallet (", pallet.length_mm(), " x ",
+          pallet.width_mm(), " mm) to x = ", b.max_x(), ", y = ", b.max_y()));
+    }
+  }
+  // Every box on the deck or on a box (within 1 mm: sizes are rounded).
+  for (int i = 0; i < n; ++i) {
+    const Box& b = by_index[i];
+    if (b.z <= 1) continue;
+    bool supported = false;
+    for (int j = 0; j < n && !supported; ++j)
+      supported = j != i && std::llabs(by_index[j].max_z() - b.z) <= 1 &&
+                  FootprintOverlap(by_index[j], b) > 0;
+    if (!supported) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "plan.placements[", i, "]: floats: nothing under it at z = ", b.z, " mm"));
+    }
+  }
   boxes->clear();
   for (int k = 0; k < n; ++k) boxes->push_back(by_index[(*index_of)[k]]);
   return absl::OkStatus();

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/strings/str_cat.h"
 #include "grpcpp/grpcpp.h"
 #include "palletplan/v1/sequence.grpc.pb.h"
 #include "server/server.h"
@@ -32,7 +33,7 @@ v1::Plan PlanOf(const std::vector<Cube>& cubes, const std::vector<int>& seq) {
   for (size_t i = 0; i < cubes.size(); ++i) {
     v1::Placement* p = plan.add_placements();
     p->set_seq(seq.empty() ? 0 : seq[i]);
-    p->set_sku("B" + std::to_string(i + 1));
+    p->set_sku(absl::StrCat("B", i + 1));
     p->set_x_mm(cubes[i].x * 100);
     p->set_y_mm(cubes[i].y * 100);
     p->set_z_mm(cubes[i].z * 100);
@@ -140,7 +141,18 @@ TEST_F(SequenceServiceTest, InvalidPlansNameTheField) {
   v1::Plan overlap = PlanOf(kFigure5, {});
   overlap.mutable_placements(4)->set_z_mm(50);
   v1::Plan seq = PlanOf(kFigure5, {1, 2, 2, 4, 5});
+  v1::Plan floating = PlanOf(kFigure5, {});
+  floating.mutable_placements(4)->set_z_mm(600);  // box 5 lifted off boxes 1-4
+  v1::Plan below = PlanOf(kFigure5, {});
+  below.mutable_placements(0)->set_z_mm(-100);
+  v1::Plan outside = PlanOf(kFigure5, {});
+  outside.mutable_pallet()->set_length_mm(300);
+  outside.mutable_pallet()->set_width_mm(300);
+  outside.mutable_placements(1)->set_x_mm(250);  // to x = 350
   const std::vector<Case> cases = {
+      {"floating", floating, "plan.placements[4]: floats"},
+      {"below the deck", below, "plan.placements[0].z_mm: must be >= 0"},
+      {"outside", outside, "plan.placements[1]: reaches past the pallet"},
       {"zero", zero, "plan.placements[2].size_x_mm"},
       {"nan", nan, "plan.placements[1].y_mm"},
       {"overlap", overlap, "boxes overlap"},
