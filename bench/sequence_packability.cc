@@ -81,7 +81,18 @@ int main(int argc, char** argv) {
   BeamSearchParams base;
   sequence::FilterOptions filter_options;
   std::vector<std::string> files;
+  const char* usage =
+      "usage: sequence_packability [--k-max K] [--threads T] [--max-exact N] ORDER.json...\n";
   for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--help") || !std::strcmp(argv[i], "-h")) {
+      std::printf("%s", usage);
+      return 0;
+    }
+    if (argv[i][0] == '-' && std::strcmp(argv[i], "--k-max") && std::strcmp(argv[i], "--threads") &&
+        std::strcmp(argv[i], "--max-exact")) {
+      std::fprintf(stderr, "sequence_packability: %s is not an option\n%s", argv[i], usage);
+      return 2;
+    }
     if (!std::strcmp(argv[i], "--k-max") && i + 1 < argc) base.k_max = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) base.threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--max-exact") && i + 1 < argc)
@@ -89,7 +100,7 @@ int main(int argc, char** argv) {
     else files.push_back(argv[i]);
   }
   if (files.empty()) {
-    std::fprintf(stderr, "usage: sequence_packability [--k-max K] [--threads T] [--max-exact N] ORDER.json...\n");
+    std::fprintf(stderr, "%s", usage);
     return 2;
   }
   std::printf(

@@ -25,9 +25,12 @@ int main(int argc, char** argv) {
   bool no_verify = false;
   physics::TrussReplayParams replay;
   app.add_option("jobs", files, "truss job files (FORMATS.md)")->required();
-  app.add_option("--repeat", repeat, "runs per file; times are the median")->capture_default_str();
+  app.add_option("--repeat", repeat, "runs per file; times are the median")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
   app.add_option("--threads", replay.threads, "bins replayed at once (0 = all cores)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256));
   app.add_option("--out", out_dir, "write plans and truss_summary.csv here");
   app.add_flag("--no-verify", no_verify, "skip the physics replay");
   CLI11_PARSE(app, argc, argv);

@@ -175,7 +175,7 @@ bool Placer::EverFits(const TrussPart& part, std::string* why) const {
     char buf[256];
     std::snprintf(buf, sizeof buf,
                   "length %lld mm: longer than bin length %lld mm / min_inside_fraction %.4g = "
-                  "%.0f mm, so %s of it cannot be inside the bin",
+                  "%.0f mm, so it cannot keep %s of its length inside the bin",
                   static_cast<long long>(part.length_mm), static_cast<long long>(L_), f,
                   std::floor(L_ / f), Pct(f).c_str());
     *why = buf;

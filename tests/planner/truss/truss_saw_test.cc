@@ -48,7 +48,7 @@ TEST_P(SawFileTest, EveryPartPlacedOrExplainedAndCheckerPasses) {
     EXPECT_FALSE(p.reason.empty()) << part.part_id;
     if (part.length_mm > 1.5 * job->bin_length_mm) {
       EXPECT_EQ(p.status, PartStatus::kNotPlaced) << part.part_id;
-      EXPECT_NE(p.reason.find("cannot be inside the bin"), std::string::npos) << p.reason;
+      EXPECT_NE(p.reason.find("cannot keep 66.7 % of its length inside the bin"), std::string::npos) << p.reason;
     }
   }
   EXPECT_GE(in_bin, c.min_in_bin);
@@ -80,7 +80,9 @@ INSTANTIATE_TEST_SUITE_P(Saw, SawFileTest,
                                            SawCase{"saw-06.json", 49, 48}),
                          [](const auto& info) {
                            std::string n = info.param.file;
-                           return n.substr(0, n.find('.')).replace(3, 1, "_");
+                           n.resize(n.find('.'));  // "saw-01"
+                           n[3] = '_';
+                           return n;
                          });
 
 TEST(TrussJsonTest, PlanJsonHasTheFormatsKeys) {
