@@ -198,7 +198,7 @@ int Main(int argc, char** argv) {
   app.add_flag("--transport-test,!--no-transport-test", transport_test,
                "options.replay.transport_test of every request (default off)");
   app.add_flag("--verify,!--no-verify", verify,
-               "options.verify of every request (default on)");
+               "options.verify of every request (default on; {false} is what --no-verify sets)");
   app.add_option("--palletd-args", palletd_args_line,
                  "arguments for the palletd started, one string split at spaces, "
                  "e.g. --palletd-args='--workers 2'");

@@ -15,7 +15,7 @@ const char kExitCodeHelp[] =
     "     answered INVALID_ARGUMENT (the message names the field)\n"
     "  4  a plan came back but is not stable: verdict UNSTABLE, or not verified\n"
     "     although verification was asked for, or (verify) it breaks the order's\n"
-    "     limits (the plan file is still written)\n"
+    "     limits (the plan file is still written); sequence: not robot-packable\n"
     "  5  server unreachable (UNAVAILABLE), deadline exceeded, or NOT_SERVING\n"
     "  6  server busy or over a limit (RESOURCE_EXHAUSTED): retry later or split\n";
 
