@@ -1,6 +1,8 @@
 #include "planner/truss/truss_json.h"
 
+#include <algorithm>
 #include <fstream>
+#include <initializer_list>
 #include <sstream>
 
 #include "absl/status/status.h"
@@ -43,6 +45,27 @@ absl::Status GetOptional(const json& o, const char* key, const std::string& sour
   return absl::OkStatus();
 }
 
+// Unknown keys are an error, as in palletd's readers: a misspelt rule
+// (`gap_m`) must not fall back to its default silently.
+absl::Status CheckKeys(const json& o, std::initializer_list<const char*> known,
+                       const std::string& source, const std::string& path) {
+  for (auto it = o.begin(); it != o.end(); ++it) {
+    if (std::find_if(known.begin(), known.end(), [&](const char* k) { return it.key() == k; }) !=
+        known.end()) {
+      continue;
+    }
+    std::string names;
+    for (const char* k : known) names += std::string(names.empty() ? "" : ", ") + k;
+    if (path.empty() && it.key() == "options") {
+      return Bad(source, "options",
+                 "not read from a truss job file (the PlanTruss request's options: give them "
+                 "as palletctl truss flags)");
+    }
+    return Bad(source, path + it.key(), "unknown key (known: " + names + ")");
+  }
+  return absl::OkStatus();
+}
+
 json BoxJson(const Box& b) {
   return {{"x_mm", b.x},      {"y_mm", b.y},           {"z_mm", b.z},
           {"size_x_mm", b.size_x}, {"size_y_mm", b.size_y}, {"size_z_mm", b.size_z}};
@@ -64,10 +87,20 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
   if (doc.is_discarded()) return absl::InvalidArgumentError(source + ": malformed JSON");
   if (!doc.is_object()) return absl::InvalidArgumentError(source + ": must be a JSON object");
   RawTrussJob raw;
+  if (auto s = CheckKeys(doc, {"job_id", "bins", "truss_ids", "parts"}, source, ""); !s.ok()) {
+    return s;
+  }
   if (auto s = GetString(doc, "job_id", source, "", &raw.job_id); !s.ok()) return s;
 
   auto bins = doc.find("bins");
   if (bins == doc.end() || !bins->is_object()) return Bad(source, "bins", "must be an object");
+  if (auto s = CheckKeys(*bins,
+                         {"count", "length_mm", "width_mm", "max_layers", "gap_mm",
+                          "min_inside_fraction", "stability_threshold"},
+                         source, "bins.");
+      !s.ok()) {
+    return s;
+  }
   double count = 0;
   if (auto s = GetNumber(*bins, "count", source, "bins.", &count); !s.ok()) return s;
   if (count != std::floor(count)) return Bad(source, "bins.count", "must be a whole number");
@@ -102,6 +135,13 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
     const json& p = (*parts)[i];
     const std::string path = "parts[" + std::to_string(i) + "].";
     if (!p.is_object()) return Bad(source, "parts[" + std::to_string(i) + "]", "must be an object");
+    if (auto s = CheckKeys(p,
+                           {"part_id", "truss_id", "label", "side", "role", "length_mm",
+                            "width_mm", "thickness_mm", "weight_kg"},
+                           source, path);
+        !s.ok()) {
+      return s;
+    }
     RawTrussPart r;
     std::string side, role;
     for (auto [key, out] : {std::pair<const char*, std::string*>{"part_id", &r.part_id},

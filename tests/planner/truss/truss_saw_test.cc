@@ -116,5 +116,27 @@ TEST(TrussJsonTest, ParseErrorsNameTheKey) {
   EXPECT_FALSE(ParseTrussJobJson("{not json").ok());
 }
 
+// As palletd's readers: a misspelt key is an error, not a default.
+TEST(TrussJsonTest, UnknownKeysAreErrors) {
+  auto gap = ParseTrussJobJson("{\"bins\": {\"count\": 1, \"gap_m\": 10}, \"parts\": []}",
+                               "job.json");
+  ASSERT_FALSE(gap.ok());
+  EXPECT_EQ(std::string(gap.status().message())
+                .rfind("job.json: bins.gap_m: unknown key (known: count,", 0),
+            0u)
+      << gap.status();
+  auto part = ParseTrussJobJson(
+      "{\"bins\": {\"count\": 1}, \"parts\": [{\"part_id\": \"a\", \"lenght_mm\": 5}]}");
+  ASSERT_FALSE(part.ok());
+  EXPECT_NE(part.status().message().find("parts[0].lenght_mm"), std::string::npos)
+      << part.status();
+  auto options = ParseTrussJobJson(
+      "{\"bins\": {\"count\": 1}, \"parts\": [], \"options\": {\"skip_replay\": true}}");
+  ASSERT_FALSE(options.ok());
+  EXPECT_NE(options.status().message().find("options: not read from a truss job file"),
+            std::string::npos)
+      << options.status();
+}
+
 }  // namespace
 }  // namespace palletplan::truss
