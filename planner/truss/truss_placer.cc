@@ -187,6 +187,21 @@ bool Placer::EverFits(const TrussPart& part, std::string* why) const {
            std::to_string(half) + " mm)";
     return false;
   }
+  if (IsChord(part.role)) return true;
+  // A web keeps out of the chord lane, which is never narrower than the
+  // reserved width or the narrowest chord of its truss's side. (The gap to
+  // the chord is left out: this only rules out what can never fit.)
+  int64_t lane = static_cast<int64_t>(std::ceil(p_.chord_lane_mm - 1e-9));
+  for (const TrussPart& q : job_.parts) {
+    if (q.truss_id == part.truss_id && q.side == part.side && IsChord(q.role)) {
+      lane = std::min(lane, q.width_mm);
+    }
+  }
+  if (part.width_mm > half - lane) {
+    *why = "width " + std::to_string(part.width_mm) + " mm: a web wider than the half bin (" +
+           std::to_string(half) + " mm) less its chord lane (" + std::to_string(lane) + " mm)";
+    return false;
+  }
   return true;
 }
 

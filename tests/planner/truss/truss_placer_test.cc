@@ -61,6 +61,21 @@ TEST(TrussPlacerTest, WebBeforeAnyChordKeepsTheChordLane) {
   EXPECT_EQ(Find(plan, "T1-LCT1").box, (Box{500, 460, 0, 2000, 140, 38}));
 }
 
+// A web that fits the half bin but not beside its chord lane can never be
+// placed: NOT_PLACED at once, not kept in the buffer for good (where it
+// would hold its truss's bin open).
+TEST(TrussPlacerTest, AWebWiderThanTheHalfLessTheChordLaneIsNotPlaced) {
+  // Half bin 300 mm; left chord 140 mm wide: a left web wider than 160 mm
+  // never fits (one of 140 mm does, with the 15 mm gap).
+  TrussJob job = Build(Raw(3000, 600, {P("T1", "LCT1", 2000, 140), P("T1", "LWM1", 900, 170),
+                                       P("T1", "LWM2", 900, 140)}));
+  TrussPlan plan = PlanChecked(job);
+  const PartPlacement& wide = Find(plan, "T1-LWM1");
+  EXPECT_EQ(wide.status, PartStatus::kNotPlaced);
+  EXPECT_NE(wide.reason.find("less its chord lane (140 mm)"), std::string::npos) << wide.reason;
+  EXPECT_EQ(Find(plan, "T1-LWM2").status, PartStatus::kInBin);
+}
+
 TEST(TrussPlacerTest, TwoThirdsRule) {
   TrussJob job = Build(Raw(3000, 600, {P("T1", "LWM1", 3600), P("T1", "LCT1", 4500),
                                        P("T1", "RCT1", 4501), P("T1", "RWM1", 4600)}));
