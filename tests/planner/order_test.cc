@@ -64,7 +64,7 @@ INSTANTIATE_TEST_SUITE_P(
                 "items[0].allowed_up[0]"},
         BadCase{"too big", [](RawOrder& r) { r.items[1].length_mm = 1300; },
                 "items[1]: case 1300 x 200 x 100 mm does not fit"},
-        BadCase{"duplicate", [](RawOrder& r) { r.items[1].sku = "A"; },
+        BadCase{"duplicate", [](RawOrder& r) { r.items[1].sku.assign(1, 'A'); },
                 "items[1].sku: must be unique"},
         BadCase{"pallet", [](RawOrder& r) { r.pallet.width_mm = -1; },
                 "pallet.width_mm: must be > 0"},

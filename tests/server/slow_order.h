@@ -17,7 +17,9 @@ inline v1::PlanPalletRequest SlowOrder() {
   r.mutable_pallet()->set_max_load_height_mm(2000);
   for (int i = 0; i < 12; ++i) {
     v1::Item* it = r.add_items();
-    it->set_sku("S" + std::to_string(i));
+    std::string sku = std::to_string(i);
+    sku.insert(sku.begin(), 'S');
+    it->set_sku(sku);
     it->set_length_mm(150 + 17 * i);
     it->set_width_mm(100 + 11 * i);
     it->set_height_mm(80 + 9 * i);

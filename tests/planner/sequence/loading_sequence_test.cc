@@ -600,7 +600,8 @@ Plan PlanOf(const std::vector<Box>& boxes, const std::vector<int>& seq) {
   for (size_t i = 0; i < boxes.size(); ++i) {
     Placement p;
     p.seq = seq[i];
-    p.sku = "S" + std::to_string(i + 1);
+    p.sku = std::to_string(i + 1);
+    p.sku.insert(p.sku.begin(), 'S');
     p.box = boxes[i];
     plan.placements.push_back(p);
   }

@@ -264,7 +264,7 @@ TEST_F(SqliteJobStoreTest, OnlyTheCurrentOwnerCanFinish) {
   ASSERT_TRUE(c2.ok() && c2->has_value());
   EXPECT_EQ((*c2)->attempts, 2);
 
-  JobOutcome ok{JobState::kSucceeded, absl::OkStatus(), std::string("result-of-w1")};
+  JobOutcome ok{JobState::kSucceeded, absl::OkStatus(), std::string("result-of-w1"), {}};
   EXPECT_EQ(store->Finish(id, "w1", 1, ok).code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->UpdateProgress(id, "w1", 1, {}).code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(store->RenewLease(id, "w1", 1, 10).status().code(),
@@ -290,7 +290,8 @@ TEST_F(SqliteJobStoreTest, FailedKeepsTheError) {
   const std::string id = store->Submit(Pallet("o"), {})->job.id;
   auto c = store->ClaimNext("w", 1000);
   ASSERT_TRUE(c.ok() && c->has_value());
-  JobOutcome o{JobState::kFailed, absl::InvalidArgumentError("items[0].length_mm: must be > 0"), {}};
+  JobOutcome o{JobState::kFailed, absl::InvalidArgumentError("items[0].length_mm: must be > 0"), {},
+               {}};
   ASSERT_TRUE(store->Finish(id, "w", 1, o).ok());
   auto job = store->Get(id, true);
   EXPECT_EQ(job->state, JobState::kFailed);
@@ -364,7 +365,7 @@ TEST_F(SqliteJobStoreTest, CancelQueuedIsImmediateRunningIsRequested) {
   EXPECT_EQ(cr->state, JobState::kRunning);
   EXPECT_TRUE(cr->cancel_requested);
   EXPECT_EQ(*store->RenewLease(a, "w", 1, 1000), true);
-  ASSERT_TRUE(store->Finish(a, "w", 1, {JobState::kCancelled, absl::OkStatus(), {}}).ok());
+  ASSERT_TRUE(store->Finish(a, "w", 1, {JobState::kCancelled, absl::OkStatus(), {}, {}}).ok());
   // Terminal jobs do not change.
   EXPECT_EQ(store->Cancel(a)->state, JobState::kCancelled);
   EXPECT_EQ(store->Cancel("jnope").status().code(), absl::StatusCode::kNotFound);
@@ -417,7 +418,7 @@ TEST_F(SqliteJobStoreTest, PruneDeletesOnlyOldFinishedJobs) {
   const std::string old_done = store->Submit(Pallet("a", "ka"), {})->job.id;
   const std::string still_queued = store->Submit(Pallet("b"), {})->job.id;
   ASSERT_TRUE(store->ClaimNext("w", 100000)->has_value());
-  ASSERT_TRUE(store->Finish(old_done, "w", 1, {JobState::kSucceeded, {}, std::string("r")}).ok());
+  ASSERT_TRUE(store->Finish(old_done, "w", 1, {JobState::kSucceeded, {}, std::string("r"), {}}).ok());
   const TimestampMs t_old = clock_.Now();
   clock_.Advance(10000);
   const std::string new_done = store->Submit(Pallet("c"), {})->job.id;
