@@ -9,6 +9,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "planner/status.h"
+#include "server/address.h"
 #include "spdlog/spdlog.h"
 
 namespace palletplan {
@@ -31,34 +32,11 @@ ServerOptions SanitizeServerOptions(ServerOptions o) {
   return o;
 }
 
-namespace {
-
-// HOST:PORT with a port of 0-65535 (gRPC would wrap a larger one; an IPv6
-// host in brackets), or unix: / unix-abstract:.
-absl::Status CheckListen(const std::string& listen) {
-  if (listen.rfind("unix:", 0) == 0 || listen.rfind("unix-abstract:", 0) == 0) {
-    return absl::OkStatus();
-  }
-  const size_t colon = listen.rfind(':');
-  const std::string port = colon == std::string::npos ? "" : listen.substr(colon + 1);
-  const std::string host = colon == std::string::npos ? listen : listen.substr(0, colon);
-  if (host.find(':') != std::string::npos && host.front() != '[') {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "listen: an IPv6 host goes in brackets, [::1]:50051, got \"", listen, "\""));
-  }
-  if (port.empty() || port.size() > 5 ||
-      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
-      std::stoi(port) > 65535) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("listen: must be HOST:PORT with a port of 0-65535, got \"", listen, "\""));
-  }
-  return absl::OkStatus();
-}
-
-}  // namespace
-
 absl::StatusOr<std::unique_ptr<PalletServer>> PalletServer::Start(const ServerOptions& options) {
-  RETURN_IF_ERROR(CheckListen(options.listen));
+  if (const std::string problem = AddressProblem(options.listen, 0, /*allow_scheme=*/false);
+      !problem.empty()) {
+    return absl::InvalidArgumentError("listen: " + problem);
+  }
   std::unique_ptr<PalletServer> s(new PalletServer());
   s->env_.options = SanitizeServerOptions(options);
   const ServerOptions& o = s->env_.options;

@@ -3,6 +3,8 @@
 #include <chrono>
 #include <iostream>
 
+#include "server/plan_files.h"
+
 namespace palletplan::palletctl {
 
 const char kExitCodeHelp[] =
@@ -127,6 +129,16 @@ int ReportLocalError(const GlobalOptions& global, const std::string& what,
                    std::string(status.message()), code);
   }
   return code;
+}
+
+int ReadAnyPlanFile(const GlobalOptions& global, const std::string& path, v1::Plan* plan) {
+  absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, plan);
+  if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
+  if (!ignored->empty()) {
+    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (one: " << *ignored
+              << ")\n";
+  }
+  return kOk;
 }
 
 void PrintJson(const nlohmann::json& value) { std::cout << value.dump(2) << std::endl; }

@@ -13,6 +13,7 @@
 #include "absl/status/status.h"
 #include "grpcpp/grpcpp.h"
 #include "nlohmann/json.hpp"
+#include "palletplan/v1/pallet.pb.h"
 
 namespace palletplan::palletctl {
 
@@ -82,6 +83,11 @@ int ReportRpcError(const GlobalOptions& global, const std::string& what,
 // `code`.
 int ReportLocalError(const GlobalOptions& global, const std::string& what,
                      const absl::Status& status, ExitCode code);
+
+// Reads a plan file from any planner (ReadForeignPlanFile) into `plan`,
+// warning on stderr about keys it ignored. kOk, or the reported error's code.
+int ReadAnyPlanFile(const GlobalOptions& global, const std::string& path,
+                    palletplan::v1::Plan* plan);
 
 // Name of a grpc::StatusCode ("INVALID_ARGUMENT").
 std::string StatusCodeName(grpc::StatusCode code);

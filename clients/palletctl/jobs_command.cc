@@ -232,6 +232,30 @@ grpc::Status GetJob(const GlobalOptions& global, const std::string& id, bool wit
   return stub->GetJob(&context, request, job);
 }
 
+// Follows job `id` to its end (progress printed) and judges it: *code is
+// ExitForFinal's, or for a SUCCEEDED job its result's (ExitForResult; *done
+// gets the job with its result, and "verdict: X" is printed). False when an
+// RPC failed: the error is reported and *code is its exit code.
+bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobEvent* last,
+                    v1::Job* done, std::string* verdict, int* code) {
+  const grpc::Status watched = Follow(global, id, /*print=*/true, last);
+  if (!watched.ok()) {
+    *code = ReportRpcError(global, "WatchJob", watched);
+    return false;
+  }
+  PrintFinal(*last);
+  *code = ExitForFinal(*last);
+  if (last->state() != v1::JOB_SUCCEEDED) return true;
+  const grpc::Status got = GetJob(global, id, true, done);
+  if (!got.ok()) {
+    *code = ReportRpcError(global, "GetJob", got);
+    return false;
+  }
+  *code = ExitForResult(*done, verdict);
+  if (!global.json) std::cout << "verdict: " << *verdict << "\n";
+  return true;
+}
+
 // ---------------------------------------------------------------- submit
 
 struct SubmitArgs {
@@ -287,19 +311,15 @@ int RunSubmit(const GlobalOptions& global, const SubmitArgs& args) {
     return kOk;
   }
   v1::JobEvent last;
-  const grpc::Status watched = Follow(global, id, /*print=*/true, &last);
-  if (!watched.ok()) return ReportRpcError(global, "WatchJob", watched);
-  PrintFinal(last);
-  int code = ExitForFinal(last);
+  v1::Job done;
   std::string verdict;
-  if (last.state() == v1::JOB_SUCCEEDED) {
-    v1::Job done;
-    const grpc::Status got = GetJob(global, id, true, &done);
-    if (!got.ok()) return ReportRpcError(global, "GetJob", got);
-    code = args.plan_path.empty() ? kOk : WriteResult(global, done, args.plan_path);
-    const ExitCode stable = ExitForResult(done, &verdict);
-    if (code == kOk) code = stable;
-    if (!global.json) std::cout << "verdict: " << verdict << "\n";
+  int code = kOk;
+  if (!FollowAndJudge(global, id, &last, &done, &verdict, &code)) return code;
+  if (last.state() == v1::JOB_SUCCEEDED && !args.plan_path.empty()) {
+    // A plan that cannot be written outranks its verdict.
+    if (const int written = WriteResult(global, done, args.plan_path); written != kOk) {
+      code = written;
+    }
   }
   if (global.json) {
     PrintJson({{"job_id", id},
@@ -329,18 +349,10 @@ int RunStatus(const GlobalOptions& global, const std::string& id) {
 
 int RunWatch(const GlobalOptions& global, const std::string& id) {
   v1::JobEvent last;
-  const grpc::Status status = Follow(global, id, /*print=*/true, &last);
-  if (!status.ok()) return ReportRpcError(global, "WatchJob", status);
-  PrintFinal(last);
-  int code = ExitForFinal(last);
+  v1::Job done;
   std::string verdict;
-  if (last.state() == v1::JOB_SUCCEEDED) {
-    v1::Job done;
-    const grpc::Status got = GetJob(global, id, true, &done);
-    if (!got.ok()) return ReportRpcError(global, "GetJob", got);
-    code = ExitForResult(done, &verdict);
-    if (!global.json) std::cout << "verdict: " << verdict << "\n";
-  }
+  int code = kOk;
+  if (!FollowAndJudge(global, id, &last, &done, &verdict, &code)) return code;
   if (global.json) {
     nlohmann::json out = JobJson(last);
     out["verdict"] = verdict;

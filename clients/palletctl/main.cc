@@ -13,6 +13,7 @@
 
 #include "CLI/CLI.hpp"
 #include "clients/palletctl/common.h"
+#include "server/address.h"
 
 namespace palletplan::palletctl {
 
@@ -54,27 +55,6 @@ namespace {
 constexpr RegisterFn kCommands[] = {PALLETCTL_COMMANDS(PALLETCTL_ENTRY)};
 #undef PALLETCTL_ENTRY
 
-// CLI11 check of --server: [SCHEME:]HOST:PORT with a port of 1-65535 (gRPC
-// would wrap a larger one; an IPv6 host in brackets), or a unix: /
-// unix-abstract: address.
-std::string CheckServerAddress(const std::string& address) {
-  if (address.rfind("unix:", 0) == 0 || address.rfind("unix-abstract:", 0) == 0) return "";
-  const size_t colon = address.rfind(':');
-  const std::string port = colon == std::string::npos ? "" : address.substr(colon + 1);
-  const bool schemed = address.find("://") != std::string::npos ||
-                       address.rfind("ipv4:", 0) == 0 || address.rfind("ipv6:", 0) == 0;
-  const std::string host = colon == std::string::npos ? address : address.substr(0, colon);
-  if (!schemed && host.find(':') != std::string::npos && host.front() != '[') {
-    return "an IPv6 host goes in brackets, [::1]:50051, got \"" + address + "\"";
-  }
-  if (port.empty() || port.size() > 5 ||
-      !std::all_of(port.begin(), port.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
-      std::stoi(port) < 1 || std::stoi(port) > 65535) {
-    return "must be HOST:PORT with a port of 1-65535, got \"" + address + "\"";
-  }
-  return "";
-}
-
 int Main(int argc, char** argv) {
   CLI::App app{
       "palletctl: plan pallets and verify plans with a palletd server.\n"
@@ -88,7 +68,9 @@ int Main(int argc, char** argv) {
   GlobalOptions global;
   app.add_option("--server", global.server, "palletd address, HOST:PORT")
       ->capture_default_str()
-      ->check(CLI::Validator(CheckServerAddress, "HOST:PORT"));
+      ->check(CLI::Validator(  // a gRPC target scheme may come first; port 1-65535
+          [](std::string& a) { return AddressProblem(a, 1, /*allow_scheme=*/true); },
+          "HOST:PORT"));
   app.add_option("--deadline", global.deadline_s,
                  "deadline of the call, s (default: plan 600, verify 300, health 5)")
       ->check(Positive());

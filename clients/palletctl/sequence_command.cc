@@ -46,12 +46,8 @@ int RunSequence(const GlobalOptions& global, const SequenceArgs& args) {
                             kUsage);
   }
   request.set_robot_model(robot);
-  // A plan from anywhere: keys of another planner are ignored, with a warning.
-  absl::StatusOr<std::string> ignored = ReadForeignPlanFile(args.plan_path, request.mutable_plan());
-  if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
-  if (!ignored->empty()) {
-    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (one: " << *ignored
-              << ")\n";
+  if (const int read = ReadAnyPlanFile(global, args.plan_path, request.mutable_plan()); read != kOk) {
+    return read;
   }
 
   auto stub = v1::SequenceService::NewStub(MakeChannel(global));

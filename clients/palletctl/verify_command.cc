@@ -30,11 +30,8 @@ struct VerifyArgs {
 
 int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   v1::VerifyPlanRequest request;
-  absl::StatusOr<std::string> ignored = ReadForeignPlanFile(args.plan_path, request.mutable_plan());
-  if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
-  if (!ignored->empty()) {
-    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (one: " << *ignored
-              << ")\n";
+  if (const int read = ReadAnyPlanFile(global, args.plan_path, request.mutable_plan()); read != kOk) {
+    return read;
   }
   absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);
   if (!order.ok()) {
