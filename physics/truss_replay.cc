@@ -1,8 +1,8 @@
 #include "physics/truss_replay.h"
 
 #include <algorithm>
-#include <cmath>
 #include <atomic>
+#include <cmath>
 #include <thread>
 
 namespace palletplan::physics {

@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <tuple>
+#include <utility>
 
 namespace palletplan::truss {
 namespace {
@@ -143,7 +144,11 @@ class Placer {
     for (const Placed& q : bin.placed) {
       if (q.side == side && q.chord) lane = std::max(lane, q.box.size_y);
     }
-    return lane > 0 ? lane : static_cast<int64_t>(std::ceil(p_.chord_lane_mm - 1e-9));
+    return lane > 0 ? lane : ReservedLane();
+  }
+  // The chord lane's width before a chord is in it (chord_lane_mm, whole mm).
+  int64_t ReservedLane() const {
+    return static_cast<int64_t>(std::ceil(p_.chord_lane_mm - 1e-9));
   }
   // Validates one spot; nullopt (and a counted refusal) when a rule fails.
   std::optional<Spot> Check(const BinState& bin, const TrussPart& part, const Box& b,
@@ -165,6 +170,8 @@ class Placer {
   std::vector<int> slot_bin_;                // bin index per slot, -1 = free
   std::map<std::string, int> truss_bin_;     // open (or done) bin of each truss
   std::map<std::string, int> truss_total_, truss_resolved_;
+  // Narrowest chord of each truss's side, for EverFits.
+  std::map<std::pair<std::string, PartSide>, int64_t> narrowest_chord_;
   std::deque<int> buffer_;                   // part indices, FIFO
   int seq_ = 0;
 };
@@ -191,11 +198,9 @@ bool Placer::EverFits(const TrussPart& part, std::string* why) const {
   // A web keeps out of the chord lane, which is never narrower than the
   // reserved width or the narrowest chord of its truss's side. (The gap to
   // the chord is left out: this only rules out what can never fit.)
-  int64_t lane = static_cast<int64_t>(std::ceil(p_.chord_lane_mm - 1e-9));
-  for (const TrussPart& q : job_.parts) {
-    if (q.truss_id == part.truss_id && q.side == part.side && IsChord(q.role)) {
-      lane = std::min(lane, q.width_mm);
-    }
+  int64_t lane = ReservedLane();
+  if (auto it = narrowest_chord_.find({part.truss_id, part.side}); it != narrowest_chord_.end()) {
+    lane = std::min(lane, it->second);
   }
   if (part.width_mm > half - lane) {
     *why = "width " + std::to_string(part.width_mm) + " mm: a web wider than the half bin (" +
@@ -430,7 +435,12 @@ TrussPlan Placer::Run() {
   plan_.bin_length_mm = L_;
   plan_.bin_width_mm = W_;
   slot_bin_.assign(job_.bin_count, -1);
-  for (const TrussPart& part : job_.parts) ++truss_total_[part.truss_id];
+  for (const TrussPart& part : job_.parts) {
+    ++truss_total_[part.truss_id];
+    if (!IsChord(part.role)) continue;
+    auto [it, added] = narrowest_chord_.try_emplace({part.truss_id, part.side}, part.width_mm);
+    if (!added) it->second = std::min(it->second, part.width_mm);
+  }
   plan_.parts.resize(job_.parts.size());
   for (size_t i = 0; i < job_.parts.size(); ++i) {
     plan_.parts[i].part_id = job_.parts[i].part_id;
