@@ -56,11 +56,15 @@ int Main(int argc, char** argv) {
   int jobs = 200, clients = 4, workers = 2, k = 1;
   bool no_verify = false, fake = false;
   std::string order_path, store_path;
-  app.add_option("--jobs", jobs, "jobs submitted")->capture_default_str()->check(CLI::Range(1, 1000000));
+  app.add_option("--jobs", jobs, "jobs submitted")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--clients", clients, "concurrent submitting threads")
       ->capture_default_str()
       ->check(CLI::Range(1, 256));
-  app.add_option("--workers", workers, "job workers")->capture_default_str()->check(CLI::Range(1, 256));
+  app.add_option("--workers", workers, "job workers")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 256));
   app.add_option("--order", order_path, "order file (default: a built-in 10-box order)");
   app.add_option("--k", k, "k_fixed of every order (0 = the order's options)")
       ->capture_default_str();

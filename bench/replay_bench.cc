@@ -103,14 +103,16 @@ Plan CaseUnderHeavyBox(int64_t case_g) {
 // and limits from the order); false, with the error printed, when either is
 // bad.
 bool ReadPlan(const std::string& plan_path, const std::string& order_path, Plan* plan) {
-  absl::StatusOr<RawOrder> raw = ReadOrderFile(order_path);
-  absl::StatusOr<Order> order = raw.ok() ? BuildOrder(*raw) : absl::StatusOr<Order>(raw.status());
-  absl::StatusOr<Plan> read = order.ok() ? ReadPlanFile(plan_path, *order)
-                                         : absl::StatusOr<Plan>(order.status());
-  if (!read.ok()) {
-    std::fprintf(stderr, "replay_bench: %s\n", std::string(read.status().message()).c_str());
+  auto fail = [](const absl::Status& s) {
+    std::fprintf(stderr, "replay_bench: %s\n", std::string(s.message()).c_str());
     return false;
-  }
+  };
+  absl::StatusOr<RawOrder> raw = ReadOrderFile(order_path);
+  if (!raw.ok()) return fail(raw.status());
+  absl::StatusOr<Order> order = BuildOrder(*raw);
+  if (!order.ok()) return fail(order.status());
+  absl::StatusOr<Plan> read = ReadPlanFile(plan_path, *order);
+  if (!read.ok()) return fail(read.status());
   *plan = *std::move(read);
   return true;
 }

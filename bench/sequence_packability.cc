@@ -88,16 +88,17 @@ int main(int argc, char** argv) {
       std::printf("%s", usage);
       return 0;
     }
-    if (argv[i][0] == '-' && std::strcmp(argv[i], "--k-max") && std::strcmp(argv[i], "--threads") &&
-        std::strcmp(argv[i], "--max-exact")) {
-      std::fprintf(stderr, "sequence_packability: %s is not an option\n%s", argv[i], usage);
-      return 2;
-    }
     if (!std::strcmp(argv[i], "--k-max") && i + 1 < argc) base.k_max = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--threads") && i + 1 < argc) base.threads = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--max-exact") && i + 1 < argc)
       filter_options.max_exact_boxes = std::atoi(argv[++i]);
-    else files.push_back(argv[i]);
+    else if (argv[i][0] == '-') {
+      std::fprintf(stderr, "sequence_packability: %s is not an option (or needs a value)\n%s",
+                   argv[i], usage);
+      return 2;
+    } else {
+      files.push_back(argv[i]);
+    }
   }
   if (files.empty()) {
     std::fprintf(stderr, "%s", usage);

@@ -161,18 +161,16 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
   }
 
   if (options.check_counts) {
-    std::map<std::string, int64_t> count;
-    for (const Placement& p : pl) ++count[p.sku];
-    for (const Unplaced& u : plan.unplaced) count[u.sku] += u.quantity;
+    std::map<std::string, int64_t> placed, unplaced;
+    for (const Placement& p : pl) ++placed[p.sku];
+    for (const Unplaced& u : plan.unplaced) unplaced[u.sku] += u.quantity;
     for (const CaseType& c : order.case_types) {
       if (options.counts_at_most) {
-        int64_t placed = 0;
-        for (const Placement& p : pl) placed += p.sku == c.sku;
-        if (placed > c.quantity)
-          errors.push_back(absl::StrCat("sku ", c.sku, ": ", placed, " placed, ordered ",
+        if (placed[c.sku] > c.quantity)
+          errors.push_back(absl::StrCat("sku ", c.sku, ": ", placed[c.sku], " placed, ordered ",
                                         c.quantity));
-      } else if (count[c.sku] != c.quantity) {
-        errors.push_back(absl::StrCat("sku ", c.sku, ": ", count[c.sku],
+      } else if (placed[c.sku] + unplaced[c.sku] != c.quantity) {
+        errors.push_back(absl::StrCat("sku ", c.sku, ": ", placed[c.sku] + unplaced[c.sku],
                                       " placed + unplaced, ordered ", c.quantity));
       }
     }

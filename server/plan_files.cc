@@ -32,10 +32,7 @@ absl::Status InFile(const std::string& path, const absl::Status& s) {
   return absl::Status(s.code(), absl::StrCat(path, ": ", s.message()));
 }
 
-}  // namespace
-
-namespace {
-
+// ParseJson, with unknown fields ignored or not.
 absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore_unknown,
                    google::protobuf::Message* message) {
   message->Clear();

@@ -5,7 +5,9 @@
 namespace palletplan {
 
 absl::Status CheckOrderRequest(const v1::PlanPalletRequest& order, absl::string_view prefix) {
-  if (!order.has_pallet()) return absl::InvalidArgumentError(absl::StrCat(prefix, "pallet: required"));
+  if (!order.has_pallet()) {
+    return absl::InvalidArgumentError(absl::StrCat(prefix, "pallet: required"));
+  }
   if (order.order_id().size() > kMaxIdLength) {
     return absl::InvalidArgumentError(absl::StrCat(prefix, "order_id: at most ", kMaxIdLength,
                                                    " bytes, got ", order.order_id().size()));

@@ -3,7 +3,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <utility>
 #include <optional>
 #include <string>
 #include <variant>
@@ -21,11 +20,13 @@ namespace {
 
 constexpr double kMaxValueMm = 100000;  // 100 m, as the order builder
 
+// An extent > 0, a position >= 0 (on the pallet, not under its deck); both
+// finite and at most 100 m.
 absl::Status CheckValue(double v, int i, const char* field, bool extent) {
-  if (!std::isfinite(v) || std::fabs(v) > kMaxValueMm || (extent && !(v > 0))) {
+  if (!std::isfinite(v) || v > kMaxValueMm || (extent ? !(v > 0) : v < 0)) {
     return absl::InvalidArgumentError(
         absl::StrCat("plan.placements[", i, "].", field, ": must be ",
-                     extent ? "> 0 and " : "", "finite, at most 100 m, got ", v));
+                     extent ? "> 0" : ">= 0", " and finite, at most 100 m, got ", v));
   }
   return absl::OkStatus();
 }
@@ -43,13 +44,6 @@ absl::Status ToBoxes(const v1::Plan& plan, std::vector<Box>* boxes, std::vector<
     RETURN_IF_ERROR(CheckValue(p.x_mm(), i, "x_mm", false));
     RETURN_IF_ERROR(CheckValue(p.y_mm(), i, "y_mm", false));
     RETURN_IF_ERROR(CheckValue(p.z_mm(), i, "z_mm", false));
-    for (const auto& [v, field] : {std::pair{p.x_mm(), "x_mm"}, std::pair{p.y_mm(), "y_mm"},
-                                   std::pair{p.z_mm(), "z_mm"}}) {
-      if (v < 0) {
-        return absl::InvalidArgumentError(absl::StrCat("plan.placements[", i, "].", field,
-                                                       ": must be >= 0 (on the pallet), got ", v));
-      }
-    }
     RETURN_IF_ERROR(CheckValue(p.size_x_mm(), i, "size_x_mm", true));
     RETURN_IF_ERROR(CheckValue(p.size_y_mm(), i, "size_y_mm", true));
     RETURN_IF_ERROR(CheckValue(p.size_z_mm(), i, "size_z_mm", true));
