@@ -8,7 +8,10 @@
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
+#include "nlohmann/json.hpp"
 #include "planner/status.h"
 #include "server/convert.h"
 
@@ -52,6 +55,35 @@ absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore
   return absl::OkStatus();
 }
 
+// Removes from `j` every key that names no field of `d` (by its proto or JSON
+// name), in nested messages too, and appends the removed keys' paths. Map
+// fields and well-known types keep their own JSON and are left as they are.
+void DropUnknownKeys(nlohmann::ordered_json& j, const google::protobuf::Descriptor& d,
+                     const std::string& path, std::vector<std::string>& removed) {
+  if (!j.is_object()) return;
+  for (auto it = j.begin(); it != j.end();) {
+    const google::protobuf::FieldDescriptor* f = d.FindFieldByName(it.key());
+    for (int i = 0; f == nullptr && i < d.field_count(); ++i)
+      if (d.field(i)->json_name() == it.key()) f = d.field(i);
+    const std::string here = path.empty() ? it.key() : absl::StrCat(path, ".", it.key());
+    if (f == nullptr) {
+      removed.push_back(here);
+      it = j.erase(it);
+      continue;
+    }
+    const google::protobuf::Descriptor* m = f->message_type();
+    if (m != nullptr && !f->is_map() && !absl::StartsWith(m->full_name(), "google.protobuf.")) {
+      if (!it->is_array()) {
+        DropUnknownKeys(*it, *m, here, removed);
+      } else {
+        for (size_t i = 0; i < it->size(); ++i)
+          DropUnknownKeys((*it)[i], *m, absl::StrCat(here, "[", i, "]"), removed);
+      }
+    }
+    ++it;
+  }
+}
+
 }  // namespace
 
 absl::Status ParseJson(absl::string_view json, absl::string_view source,
@@ -63,10 +95,16 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
   const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
   if (strict.ok()) return std::string();
-  // The lenient parser would also drop a misspelt enum value.
   if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;
-  RETURN_IF_ERROR(Parse(text, path, /*ignore_unknown=*/true, plan));
-  return std::string(strict.message());
+  // Protobuf's lenient mode would also drop a misspelt enum value, so the
+  // unknown keys are removed first and what is left is read strictly.
+  nlohmann::ordered_json json =
+      nlohmann::ordered_json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (json.is_discarded()) return strict;
+  std::vector<std::string> removed;
+  DropUnknownKeys(json, *plan->GetDescriptor(), "", removed);
+  RETURN_IF_ERROR(Parse(json.dump(), path, /*ignore_unknown=*/false, plan));
+  return absl::StrJoin(removed, ", ");
 }
 
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {

@@ -38,9 +38,9 @@ absl::Status ReadJsonFile(const std::string& path, google::protobuf::Message* me
 absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Message& message);
 
 // A plan file from any planner, for VerifyPlan: unknown fields are ignored
-// (other planners add their own); any other error is one as ReadJsonFile
-// gives it. Returns "" or, when fields were ignored, the strict reader's
-// message naming one of them, for a warning.
+// (other planners add their own); any other error, a misspelt enum value
+// included, is one as ReadJsonFile gives it. Returns "" or, when fields were
+// ignored, their paths ("planner, placements[0].pick_point") for a warning.
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
 
 // An order file with its options.

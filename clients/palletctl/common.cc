@@ -135,8 +135,7 @@ int ReadAnyPlanFile(const GlobalOptions& global, const std::string& path, v1::Pl
   absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, plan);
   if (!ignored.ok()) return ReportLocalError(global, "cannot read plan", ignored.status(), kInvalidInput);
   if (!ignored->empty()) {
-    std::cerr << "palletctl: warning: fields unknown to palletplan ignored (one: " << *ignored
-              << ")\n";
+    std::cerr << "palletctl: warning: fields unknown to palletplan ignored: " << *ignored << "\n";
   }
   return kOk;
 }

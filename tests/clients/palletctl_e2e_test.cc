@@ -155,6 +155,17 @@ TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {
   EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
   EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
 
+  // The same plan with keys of another planner: they are named and ignored.
+  std::ifstream in(plan_path);
+  nlohmann::ordered_json foreign = nlohmann::ordered_json::parse(in);
+  foreign["planner"] = "other";
+  foreign["placements"][1]["grip"] = {{"cups", 2}};
+  const std::string foreign_path = dir_ + "/foreign.json";
+  std::ofstream(foreign_path) << foreign.dump();
+  const RunResult f = Ctl({"verify", foreign_path, "--order", kOrder, "--no-transport-test"});
+  EXPECT_EQ(f.exit_code, kOk) << f.out << f.err;
+  EXPECT_NE(f.err.find("ignored: placements[1].grip, planner"), std::string::npos) << f.err;
+
   // Against an order whose pallet carries 1 kg: STABLE, but not acceptable.
   absl::StatusOr<v1::PlanPalletRequest> light = ReadPlanRequestFile(kOrder);
   ASSERT_TRUE(light.ok());

@@ -161,7 +161,7 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
   v1::Plan plan;
   absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, &plan);
   ASSERT_TRUE(ignored.ok()) << ignored.status();
-  EXPECT_THAT(*ignored, HasSubstr("Cannot find field"));
+  EXPECT_EQ(*ignored, "planner, placements[0].pick_point");
   ASSERT_EQ(plan.placements_size(), 1);
   EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
   std::remove(path.c_str());
@@ -182,6 +182,24 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
                                      R"({"other": 1, "placements": [{"sku": "A", "up": "TOP"}]})");
   EXPECT_EQ(ReadForeignPlanFile(side, &plan).status().code(), absl::StatusCode::kInvalidArgument);
   std::remove(side.c_str());
+
+  // Nor when protobuf would report the unknown field first.
+  const std::string first = WriteText(
+      "foreign_first.json", R"({"placements": [{"pick": 1, "sku": "A", "up": "TOP"}]})");
+  absl::StatusOr<std::string> bad = ReadForeignPlanFile(first, &plan);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("TOP"));
+  std::remove(first.c_str());
+
+  // JSON names and proto names are both fields, in nested messages too.
+  const std::string camel = WriteText("foreign_camel.json", R"({"orderId": "o1", "x": {},
+      "placements": [{"sizeXMm": 400, "extra": [1]}]})");
+  ignored = ReadForeignPlanFile(camel, &plan);
+  ASSERT_TRUE(ignored.ok()) << ignored.status();
+  EXPECT_EQ(*ignored, "x, placements[0].extra");
+  EXPECT_EQ(plan.order_id(), "o1");
+  EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
+  std::remove(camel.c_str());
 }
 
 TEST(PlanFiles, UnknownEnumNameIsRejected) {
