@@ -14,6 +14,8 @@
 // DIR/<name>.plan.json is the truss plan, the line goes to DIR/truss_summary.csv.
 //
 //   palletbench ORDER.json... --out DIR [planner options]
+// The planner options have palletctl's names (`--resolution`, `--k-fixed`,
+// ...); the older names (`--resolution-mm`, `--k`, ...) still work.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -113,20 +115,20 @@ int main(int argc, char** argv) {
   std::string out_dir;
   PipelineOptions options;
   BeamSearchParams& b = options.beam;
-  std::string robot = "ONE_SIDED";
+  std::string robot = "one-sided";
   bool no_verify = false, no_transport = false;
   app.add_option("orders", files, "order files (FORMATS.md pallet order JSON)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
   app.add_option("--k-max", b.k_max, "largest k of the sweep")->capture_default_str();
   app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
-  app.add_option("--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
-  app.add_option("--resolution-mm", b.resolution_mm, "grid cell size")->capture_default_str();
-  app.add_option("--height-tolerance-mm", b.height_tolerance_mm)->capture_default_str();
+  app.add_option("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
+  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size")->capture_default_str();
+  app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm)->capture_default_str();
   app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
   app.add_option("--com-margin", b.com_margin_fraction)->capture_default_str();
   app.add_option("--w-base-supports", b.w_base_supports)->capture_default_str();
-  app.add_option("--w-sides", b.w_sides_supported)->capture_default_str();
-  app.add_option("--w-surface", b.w_surface_support)->capture_default_str();
+  app.add_option("--w-sides-supported,--w-sides", b.w_sides_supported)->capture_default_str();
+  app.add_option("--w-surface-support,--w-surface", b.w_surface_support)->capture_default_str();
   app.add_option("--w-base-height", b.w_base_height)->capture_default_str();
   app.add_option("--w-volume", b.w_volume)->capture_default_str();
   app.add_option("--base-support-min-fraction", b.base_support_min_fraction)
@@ -150,11 +152,11 @@ int main(int argc, char** argv) {
   app.add_option("--sweep-choice", b.sweep_choice,
                  "run of the k sweep returned: score (best GlobalScore, default) or volume")
       ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
-  app.add_option("--robot", robot, "ONE_SIDED, MULTI_SIDED or TOP_FRONT")->capture_default_str();
+  app.add_option("--robot", robot, "one-sided, multi-sided or top-front (any case, - or _)")->capture_default_str();
   app.add_flag("--robot-constraint", options.robot_constraint,
                "robot-packability as a hard constraint on drops");
   app.add_flag("--no-verify", no_verify, "skip the physics replay");
-  app.add_flag("--no-transport", no_transport, "skip the transport test of the replay");
+  app.add_flag("--no-transport-test,--no-transport", no_transport, "skip the transport test of the replay");
   bool no_replan = false;
   app.add_flag("--no-replan-unstable", no_replan,
                "return an UNSTABLE plan as it is (no re-plan with stricter statics)");
