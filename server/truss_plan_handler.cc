@@ -183,6 +183,7 @@ absl::Status HandlePlanTruss(const ServiceEnv& env, const CallContext& call,
                              v1::PlanTrussResponse* response, RequestLog* log) {
   log->order_id = request.job_id().substr(0, 256);
   log->boxes = request.parts_size();
+  if (!request.has_bins()) return absl::InvalidArgumentError("bins: required");
   ASSIGN_OR_RETURN(const truss::TrussParams defaults, FromProto(request.options()));
   truss::TrussLimits limits;
   limits.max_parts = env.options.max_boxes;

@@ -217,10 +217,9 @@ absl::StatusOr<TrussJob> BuildTrussJob(const RawTrussJob& raw, const TrussParams
     if (!declared.empty() && !declared.count(r.truss_id)) {
       return Invalid(pre + ".truss_id", "unknown truss \"" + r.truss_id + "\" (not in truss_ids)");
     }
-    if (!r.side) return Invalid(pre + ".side", "unknown value (must be LEFT or RIGHT)");
+    if (!r.side) return Invalid(pre + ".side", "required: LEFT or RIGHT");
     if (!r.role) {
-      return Invalid(pre + ".role",
-                     "unknown value (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
+      return Invalid(pre + ".role", "required: TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE");
     }
     for (auto [name, v] : {std::pair<const char*, double>{"length_mm", r.length_mm},
                            {"width_mm", r.width_mm},

@@ -151,8 +151,18 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
                             {"role", &role}}) {
       if (auto s = GetString(p, key, source, path, out); !s.ok()) return s;
     }
+    // A name that is given but unknown is named here; a missing one is the
+    // builder's to report.
     r.side = ParsePartSide(side);
+    if (!side.empty() && !r.side) {
+      return Bad(source, path + "side", "unknown value \"" + side + "\" (must be LEFT or RIGHT)");
+    }
     r.role = ParsePartRole(role);
+    if (!role.empty() && !r.role) {
+      return Bad(source, path + "role",
+                 "unknown value \"" + role +
+                     "\" (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
+    }
     for (auto [key, out] : {std::pair<const char*, double*>{"length_mm", &r.length_mm},
                             {"width_mm", &r.width_mm},
                             {"thickness_mm", &r.thickness_mm},

@@ -12,10 +12,10 @@
 
 namespace palletplan::truss {
 
-// Parses a truss job. `source` names the input in errors. Malformed JSON or a
-// key of the wrong type is INVALID_ARGUMENT naming the key; an unknown side or
-// role becomes std::nullopt so that BuildTrussJob names the part. Unknown keys
-// are ignored (a plan file's options may sit beside them).
+// Parses a truss job. `source` names the input in errors. Malformed JSON, an
+// unknown key, a key of the wrong type or an unknown side or role name is
+// INVALID_ARGUMENT naming the key; a missing side or role is left as
+// std::nullopt for BuildTrussJob, which names the part.
 absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text,
                                               const std::string& source = "job");
 // Reads and parses a file; NOT_FOUND when it cannot be opened.

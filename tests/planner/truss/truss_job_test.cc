@@ -96,12 +96,11 @@ TEST(TrussJobTest, UnknownTruss) {
 TEST(TrussJobTest, BadEnumsAndLabels) {
   RawTrussJob raw = Good();
   raw.parts[1].side = std::nullopt;
-  EXPECT_EQ(Error(raw), "parts[1] (T1-RWS1).side: unknown value (must be LEFT or RIGHT)");
+  EXPECT_EQ(Error(raw), "parts[1] (T1-RWS1).side: required: LEFT or RIGHT");
   raw = Good();
   raw.parts[1].role = std::nullopt;
   EXPECT_EQ(Error(raw),
-            "parts[1] (T1-RWS1).role: unknown value (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE "
-            "or WEB_SIDE)");
+            "parts[1] (T1-RWS1).role: required: TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE");
   raw = Good();
   raw.parts[0].side = PartSide::kRight;
   EXPECT_EQ(Error(raw), "parts[0] (T1-LCT1).label: label \"LCT1\" says LEFT but side is RIGHT");

@@ -109,10 +109,18 @@ TEST(TrussJsonTest, ParseErrorsNameTheKey) {
       "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
       "[{\"part_id\": \"a\", \"truss_id\": \"T\", \"side\": \"UP\", \"role\": \"WEB_SIDE\", "
       "\"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
-  ASSERT_TRUE(side.ok()) << side.status();
-  auto job = BuildTrussJob(*side);
+  ASSERT_FALSE(side.ok());
+  EXPECT_EQ(side.status().message(),
+            "job: parts[0].side: unknown value \"UP\" (must be LEFT or RIGHT)");
+  auto missing = ParseTrussJobJson(
+      "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
+      "[{\"part_id\": \"a\", \"truss_id\": \"T\", \"side\": \"LEFT\", "
+      "\"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
+  ASSERT_TRUE(missing.ok()) << missing.status();
+  auto job = BuildTrussJob(*missing);
   ASSERT_FALSE(job.ok());
-  EXPECT_EQ(job.status().message(), "parts[0] (a).side: unknown value (must be LEFT or RIGHT)");
+  EXPECT_EQ(job.status().message(),
+            "parts[0] (a).role: required: TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE");
   EXPECT_FALSE(ParseTrussJobJson("{not json").ok());
 }
 
