@@ -31,6 +31,7 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
+#include "bench/csv.h"
 #include "bench/truss_run.h"
 #include "planner/metrics.h"
 #include "planner/order.h"
@@ -48,23 +49,23 @@ std::string RunOrder(const std::string& path, const std::string& out_dir,
                      const PipelineOptions& options) {
   const std::string name = std::filesystem::path(path).stem().string();
   absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
-  if (!raw.ok()) return absl::StrFormat("%s,ERROR,%s", name, raw.status().ToString());
+  if (!raw.ok()) return bench::CsvErrorLine(name, raw.status().ToString());
   OrderLimits limits;
   limits.max_boxes = 100000;
   absl::StatusOr<Order> order = BuildOrder(*raw, limits);
-  if (!order.ok()) return absl::StrFormat("%s,ERROR,%s", name, order.status().ToString());
+  if (!order.ok()) return bench::CsvErrorLine(name, order.status().ToString());
   const auto start = std::chrono::steady_clock::now();
   absl::StatusOr<VerifiedPlan> result = PlanAndVerify(*order, options);
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!result.ok()) return absl::StrFormat("%s,ERROR,%s", name, result.status().ToString());
+  if (!result.ok()) return bench::CsvErrorLine(name, result.status().ToString());
   const Plan& plan = result->plan;
   const physics::StabilityReport& report = result->report;
   const std::vector<std::string> errors = CheckPlan(*order, plan);
   for (const std::string& e : errors) std::cerr << name << ": check: " << e << "\n";
   const std::string out = (std::filesystem::path(out_dir) / (name + ".plan.json")).string();
   if (absl::Status s = WritePlanFile(out, plan, report); !s.ok())
-    return absl::StrFormat("%s,ERROR,%s", name, s.ToString());
+    return bench::CsvErrorLine(name, s.ToString());
   const PlanMetrics& m = plan.metrics;
   const double utilisation = Utilisation(plan);
   return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f,%d,%.3f", name,
@@ -79,7 +80,8 @@ std::string RunOrder(const std::string& path, const std::string& out_dir,
 std::string RunInChild(const std::string& path, const std::string& out_dir,
                        const PipelineOptions& options) {
   int fds[2];
-  if (pipe(fds) != 0) return path + ",ERROR,pipe failed";
+  const std::string name = std::filesystem::path(path).stem().string();
+  if (pipe(fds) != 0) return bench::CsvErrorLine(name, "pipe failed");
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
@@ -96,7 +98,8 @@ std::string RunInChild(const std::string& path, const std::string& out_dir,
   struct rusage usage {};
   wait4(pid, &status, 0, &usage);
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
-    return std::filesystem::path(path).stem().string() + ",ERROR,child crashed";
+    return bench::CsvErrorLine(name, "child crashed");
+  if (line.find(",ERROR,") != std::string::npos) return line;
   // Insert peak RSS after the 7th column (seconds).
   size_t pos = 0;
   for (int c = 0; c < 7 && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
@@ -190,7 +193,8 @@ int main(int argc, char** argv) {
       std::string line;
       if (!run.ok()) {
         ++failures;
-        line = std::filesystem::path(f).stem().string() + ",ERROR," + run.status().ToString();
+        line = bench::CsvErrorLine(std::filesystem::path(f).stem().string(),
+                                   run.status().ToString());
       } else {
         line = bench::TrussCsvLine(*run);
         std::ofstream(std::filesystem::path(out_dir) / (run->name + ".plan.json"))

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "CLI/CLI.hpp"
+#include "bench/csv.h"
 #include "bench/truss_run.h"
 #include "planner/truss/truss_json.h"
 
@@ -50,7 +51,10 @@ int main(int argc, char** argv) {
     for (int i = 0; i < repeat; ++i) {
       absl::StatusOr<bench::TrussRun> run = bench::RunTrussJobFile(f, !no_verify, replay);
       if (!run.ok()) {
-        std::cout << f << ",ERROR," << run.status() << std::endl;
+        const std::string line = bench::CsvErrorLine(std::filesystem::path(f).stem().string(),
+                                                      run.status().ToString());
+        std::cout << line << std::endl;
+        if (csv.is_open()) csv << line << "\n";
         failed = true;
         break;
       }
@@ -79,7 +83,7 @@ int main(int argc, char** argv) {
       plan << truss::TrussPlanToJson(r.job, r.plan) << "\n";
     }
     for (const truss::TrussBin& b : r.plan.bins) {
-      if (b.verification.verdict != "STABLE") {
+      if (!no_verify && b.verification.verdict != "STABLE") {
         std::cerr << r.name << ": bin of " << b.truss_id << " " << b.verification.verdict << ": "
                   << b.verification.reason << " (first moved: " << b.verification.first_moved_part
                   << ", max " << b.verification.max_displacement_mm << " mm, "
