@@ -204,12 +204,12 @@ std::string TrussPlanToJson(const TrussJob& job, const TrussPlan& plan, bool pre
               {"bin", p.bin},
               {"seq", p.seq},
               {"reason", p.reason}};
-    if (p.status == PartStatus::kInBin) {
-      j.update(BoxJson(p.box));
-      j["layer"] = p.layer;
-      j["stability_x"] = p.stability_x;
-      j["stability_y"] = p.stability_y;
-    }
+    // Every part has every key (zeros outside a bin), as palletd's plans do.
+    const bool in_bin = p.status == PartStatus::kInBin;
+    j.update(BoxJson(in_bin ? p.box : Box{}));
+    j["layer"] = in_bin ? p.layer : 0;
+    j["stability_x"] = in_bin ? p.stability_x : 0.0;
+    j["stability_y"] = in_bin ? p.stability_y : 0.0;
     parts.push_back(std::move(j));
   }
   out["parts"] = std::move(parts);
