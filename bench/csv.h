@@ -16,7 +16,7 @@ inline std::string CsvField(const std::string& s) {
 
 // The line of an input that failed: `name,ERROR,<what>`.
 inline std::string CsvErrorLine(const std::string& name, const std::string& what) {
-  return name + ",ERROR," + CsvField(what);
+  return CsvField(name) + ",ERROR," + CsvField(what);
 }
 
 }  // namespace palletplan::bench

@@ -14,8 +14,8 @@
 // DIR/<name>.plan.json is the truss plan, the line goes to DIR/truss_summary.csv.
 //
 //   palletbench ORDER.json... --out DIR [planner options]
-// The planner options have palletctl's names (`--resolution`, `--k-fixed`,
-// ...); the older names (`--resolution-mm`, `--k`, ...) still work.
+// Options that palletctl plan also has carry its names (`--resolution`,
+// `--k-fixed`, ...); the older names (`--resolution-mm`, `--k`, ...) still work.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -68,7 +68,8 @@ std::string RunOrder(const std::string& path, const std::string& out_dir,
     return bench::CsvErrorLine(name, s.ToString());
   const PlanMetrics& m = plan.metrics;
   const double utilisation = Utilisation(plan);
-  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f,%d,%.3f", name,
+  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f,%d,%.3f",
+                         bench::CsvField(name),
                          m.boxes_ordered, m.boxes_stacked, m.stack_density, m.avg_box_support,
                          m.avg_face_contacts, m.runtime_s, physics::VerdictName(report.verdict),
                          report.wall_s, errors.size(), plan.best_k,
@@ -126,19 +127,26 @@ int main(int argc, char** argv) {
   app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
   app.add_option("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
   app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size")->capture_default_str();
-  app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm)->capture_default_str();
+  app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
+                 "heights within this count as one level, mm")->capture_default_str();
   app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
-  app.add_option("--com-margin", b.com_margin_fraction)->capture_default_str();
-  app.add_option("--w-base-supports", b.w_base_supports)->capture_default_str();
-  app.add_option("--w-sides-supported,--w-sides", b.w_sides_supported)->capture_default_str();
-  app.add_option("--w-surface-support,--w-surface", b.w_surface_support)->capture_default_str();
-  app.add_option("--w-base-height", b.w_base_height)->capture_default_str();
-  app.add_option("--w-volume", b.w_volume)->capture_default_str();
-  app.add_option("--base-support-min-fraction", b.base_support_min_fraction)
+  app.add_option("--com-margin", b.com_margin_fraction,
+                 "statics margin past the centre of mass, fraction of a side")->capture_default_str();
+  app.add_option("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion")->capture_default_str();
+  app.add_option("--w-sides-supported,--w-sides", b.w_sides_supported,
+                 "weight of the sides-supported criterion")->capture_default_str();
+  app.add_option("--w-surface-support,--w-surface", b.w_surface_support,
+                 "weight of the surface-support criterion")->capture_default_str();
+  app.add_option("--w-base-height", b.w_base_height, "weight of the base-height criterion")->capture_default_str();
+  app.add_option("--w-volume", b.w_volume, "weight of the volume criterion")->capture_default_str();
+  app.add_option("--base-support-min-fraction", b.base_support_min_fraction,
+                 "share of the base a box below must carry to count as a support")
       ->capture_default_str();
-  app.add_option("--min-base-support", b.min_base_support_fraction)->capture_default_str();
-  app.add_option("--w-density", b.w_density)->capture_default_str();
-  app.add_option("--support-divisor", b.support_divisor)->capture_default_str();
+  app.add_option("--min-base-support", b.min_base_support_fraction,
+                 "minimum supported share of a base")->capture_default_str();
+  app.add_option("--w-density", b.w_density, "weight of stack density in the global score")->capture_default_str();
+  app.add_option("--support-divisor", b.support_divisor,
+                 "divisor of avg box support in the global score")->capture_default_str();
   const std::map<std::string, DensityBounds> kBounds = {{"stack", DensityBounds::kStack},
                                                         {"pallet", DensityBounds::kPallet}};
   app.add_option("--density-bounds", b.density_bounds,

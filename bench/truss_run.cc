@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "absl/strings/str_format.h"
+#include "bench/csv.h"
 #include "planner/truss/truss_json.h"
 
 namespace palletplan::bench {
@@ -57,10 +58,10 @@ std::string TrussCsvHeader() {
 }
 
 std::string TrussCsvLine(const TrussRun& r) {
-  std::string line = absl::StrFormat("%s,%d,%d,%d,%d,%d/%d,%.3f,%.3f,%.3f,%.3f,", r.name,
-                                     r.plan.parts.size(), r.in_bin, r.in_buffer, r.not_placed,
-                                     r.stable_bins, r.plan.bins.size(), r.plan_s * 1e3,
-                                     r.replay_s * 1e3, r.total_s * 1e3, r.cpu_s * 1e3);
+  std::string line = absl::StrFormat(
+      "%s,%d,%d,%d,%d,%d/%d,%.3f,%.3f,%.3f,%.3f,", CsvField(r.name), r.plan.parts.size(), r.in_bin,
+      r.in_buffer, r.not_placed, r.stable_bins, r.plan.bins.size(), r.plan_s * 1e3,
+      r.replay_s * 1e3, r.total_s * 1e3, r.cpu_s * 1e3);
   for (size_t i = 0; i < r.plan.bins.size(); ++i) {
     const truss::TrussBin& b = r.plan.bins[i];
     auto side = [](const truss::SideMetrics& m) {

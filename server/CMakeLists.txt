@@ -12,7 +12,7 @@ add_library(palletplan::convert ALIAS palletplan_convert)
 target_include_directories(palletplan_convert PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(palletplan_convert PUBLIC
   palletplan::proto palletplan::planner absl::status absl::statusor absl::strings
-  absl::str_format PRIVATE nlohmann_json::nlohmann_json)
+  absl::str_format)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pipeline.cc)
   add_library(palletplan_pipeline pipeline.cc)

@@ -1,17 +1,20 @@
 #include "server/plan_files.h"
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/str_replace.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
-#include "nlohmann/json.hpp"
+#include "google/protobuf/struct.pb.h"
 #include "planner/status.h"
 #include "server/convert.h"
 
@@ -55,29 +58,63 @@ absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore
   return absl::OkStatus();
 }
 
-// Removes from `j` every key that names no field of `d` (by its proto or JSON
-// name), in nested messages too, and appends the removed keys' paths. Map
-// fields and well-known types keep their own JSON and are left as they are.
-void DropUnknownKeys(nlohmann::ordered_json& j, const google::protobuf::Descriptor& d,
-                     const std::string& path, std::vector<std::string>& removed) {
-  if (!j.is_object()) return;
-  for (auto it = j.begin(); it != j.end();) {
-    const google::protobuf::FieldDescriptor* f = d.FindFieldByName(it.key());
-    for (int i = 0; f == nullptr && i < d.field_count(); ++i)
-      if (d.field(i)->json_name() == it.key()) f = d.field(i);
-    const std::string here = path.empty() ? it.key() : absl::StrCat(path, ".", it.key());
+// How deeply arrays and objects nest in the JSON `text` (strings, in double
+// or single quotes as protobuf allows, skipped).
+int NestingDepth(absl::string_view text) {
+  int depth = 0, deepest = 0;
+  char quote = 0;  // the open string's quote, 0 outside strings
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (quote != 0) {
+      if (c == '\\') ++i;
+      else if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+// Deeper than this, a foreign plan is rejected before it is read as a Struct
+// (protobuf's Struct reader slows down with the square of the depth).
+constexpr int kMaxForeignDepth = 100;
+
+// The field of `d` named `key` (its proto or its JSON name), or nullptr.
+const google::protobuf::FieldDescriptor* FieldNamed(const google::protobuf::Descriptor& d,
+                                                    const std::string& key) {
+  if (const auto* f = d.FindFieldByName(key)) return f;
+  for (int i = 0; i < d.field_count(); ++i)
+    if (d.field(i)->json_name() == key) return d.field(i);
+  return nullptr;
+}
+
+// Removes from the JSON object `o` every key that names no field of `d`, in
+// nested messages too, and adds the removed keys' paths to `removed` (array
+// elements as [*]). Map fields and well-known types keep their own JSON and
+// are left as they are.
+void DropUnknownKeys(google::protobuf::Struct& o, const google::protobuf::Descriptor& d,
+                     const std::string& path, std::set<std::string>& removed) {
+  auto& fields = *o.mutable_fields();
+  for (auto it = fields.begin(); it != fields.end();) {
+    const google::protobuf::FieldDescriptor* f = FieldNamed(d, it->first);
+    const std::string here = path.empty() ? it->first : absl::StrCat(path, ".", it->first);
     if (f == nullptr) {
-      removed.push_back(here);
-      it = j.erase(it);
+      removed.insert(here);
+      it = fields.erase(it);
       continue;
     }
     const google::protobuf::Descriptor* m = f->message_type();
     if (m != nullptr && !f->is_map() && !absl::StartsWith(m->full_name(), "google.protobuf.")) {
-      if (!it->is_array()) {
-        DropUnknownKeys(*it, *m, here, removed);
-      } else {
-        for (size_t i = 0; i < it->size(); ++i)
-          DropUnknownKeys((*it)[i], *m, absl::StrCat(here, "[", i, "]"), removed);
+      google::protobuf::Value& v = it->second;
+      if (v.has_struct_value()) DropUnknownKeys(*v.mutable_struct_value(), *m, here, removed);
+      if (v.has_list_value()) {
+        for (google::protobuf::Value& e : *v.mutable_list_value()->mutable_values())
+          if (e.has_struct_value())
+            DropUnknownKeys(*e.mutable_struct_value(), *m, here + "[*]", removed);
       }
     }
     ++it;
@@ -97,13 +134,25 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   if (strict.ok()) return std::string();
   if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;
   // Protobuf's lenient mode would also drop a misspelt enum value, so the
-  // unknown keys are removed first and what is left is read strictly.
-  nlohmann::ordered_json json =
-      nlohmann::ordered_json::parse(text, nullptr, /*allow_exceptions=*/false);
-  if (json.is_discarded()) return strict;
-  std::vector<std::string> removed;
+  // unknown keys are removed first (on the file read by protobuf's own
+  // parser, as a Struct) and what is left is read strictly.
+  if (NestingDepth(text) > kMaxForeignDepth) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": not a valid palletplan.v1.Plan (JSON): ",
+                                                   "nested deeper than ", kMaxForeignDepth,
+                                                   " levels"));
+  }
+  google::protobuf::Struct json;
+  if (const absl::Status s = Parse(text, path, /*ignore_unknown=*/false, &json); !s.ok()) {
+    // Not even JSON protobuf reads as an object (e.g. nested too deep).
+    return absl::Status(s.code(), absl::StrReplaceAll(s.message(),
+                                                      {{json.GetDescriptor()->full_name(),
+                                                        plan->GetDescriptor()->full_name()}}));
+  }
+  std::set<std::string> removed;
   DropUnknownKeys(json, *plan->GetDescriptor(), "", removed);
-  RETURN_IF_ERROR(Parse(json.dump(), path, /*ignore_unknown=*/false, plan));
+  std::string cleaned;
+  if (!google::protobuf::util::MessageToJsonString(json, &cleaned).ok()) return strict;
+  RETURN_IF_ERROR(Parse(cleaned, path, /*ignore_unknown=*/false, plan));
   return absl::StrJoin(removed, ", ");
 }
 

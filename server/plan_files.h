@@ -40,7 +40,8 @@ absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Mess
 // A plan file from any planner, for VerifyPlan: unknown fields are ignored
 // (other planners add their own); any other error, a misspelt enum value
 // included, is one as ReadJsonFile gives it. Returns "" or, when fields were
-// ignored, their paths ("planner, placements[0].pick_point") for a warning.
+// ignored, their paths in alphabetical order, array elements as [*]
+// ("placements[*].pick_point, planner"), for a warning.
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
 
 // An order file with its options.

@@ -28,6 +28,25 @@ std::optional<truss::PartRole> RoleFrom(v1::TrussRole r) {
   }
 }
 
+// A side or role given as a number that names no value (gRPC clients can send
+// any number): BuildTrussJob would call it missing.
+absl::Status CheckEnumNumbers(const v1::PlanTrussRequest& request) {
+  for (int i = 0; i < request.parts_size(); ++i) {
+    const v1::TrussPart& p = request.parts(i);
+    const std::string name = "parts[" + std::to_string(i) + "] (" + p.part_id() + ")";
+    if (p.side() != v1::TRUSS_SIDE_UNSPECIFIED && !SideFrom(p.side())) {
+      return absl::InvalidArgumentError(name + ".side: unknown value " +
+                                        std::to_string(p.side()) + " (must be LEFT or RIGHT)");
+    }
+    if (p.role() != v1::TRUSS_ROLE_UNSPECIFIED && !RoleFrom(p.role())) {
+      return absl::InvalidArgumentError(
+          name + ".role: unknown value " + std::to_string(p.role()) +
+          " (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
+    }
+  }
+  return absl::OkStatus();
+}
+
 v1::TrussSide ToProto(truss::PartSide s) {
   return s == truss::PartSide::kLeft ? v1::LEFT : v1::RIGHT;
 }
@@ -184,6 +203,7 @@ absl::Status HandlePlanTruss(const ServiceEnv& env, const CallContext& call,
   log->order_id = request.job_id().substr(0, 256);
   log->boxes = request.parts_size();
   if (!request.has_bins()) return absl::InvalidArgumentError("bins: required");
+  RETURN_IF_ERROR(CheckEnumNumbers(request));
   ASSIGN_OR_RETURN(const truss::TrussParams defaults, FromProto(request.options()));
   truss::TrussLimits limits;
   limits.max_parts = env.options.max_boxes;

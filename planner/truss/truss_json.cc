@@ -93,7 +93,8 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
   if (auto s = GetString(doc, "job_id", source, "", &raw.job_id); !s.ok()) return s;
 
   auto bins = doc.find("bins");
-  if (bins == doc.end() || !bins->is_object()) return Bad(source, "bins", "must be an object");
+  if (bins == doc.end() || bins->is_null()) return Bad(source, "bins", "required");
+  if (!bins->is_object()) return Bad(source, "bins", "must be an object");
   if (auto s = CheckKeys(*bins,
                          {"count", "length_mm", "width_mm", "max_layers", "gap_mm",
                           "min_inside_fraction", "stability_threshold"},
@@ -152,14 +153,16 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
       if (auto s = GetString(p, key, source, path, out); !s.ok()) return s;
     }
     // A name that is given but unknown is named here; a missing one is the
-    // builder's to report.
+    // builder's to report. Both name the part as the builder does.
+    const std::string part = "parts[" + std::to_string(i) + "]" +
+                             (r.part_id.empty() ? std::string() : " (" + r.part_id + ")") + ".";
     r.side = ParsePartSide(side);
     if (!side.empty() && !r.side) {
-      return Bad(source, path + "side", "unknown value \"" + side + "\" (must be LEFT or RIGHT)");
+      return Bad(source, part + "side", "unknown value \"" + side + "\" (must be LEFT or RIGHT)");
     }
     r.role = ParsePartRole(role);
     if (!role.empty() && !r.role) {
-      return Bad(source, path + "role",
+      return Bad(source, part + "role",
                  "unknown value \"" + role +
                      "\" (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
     }

@@ -164,7 +164,7 @@ TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {
   std::ofstream(foreign_path) << foreign.dump();
   const RunResult f = Ctl({"verify", foreign_path, "--order", kOrder, "--no-transport-test"});
   EXPECT_EQ(f.exit_code, kOk) << f.out << f.err;
-  EXPECT_NE(f.err.find("ignored: placements[1].grip, planner"), std::string::npos) << f.err;
+  EXPECT_NE(f.err.find("ignored: placements[*].grip, planner"), std::string::npos) << f.err;
 
   // Against an order whose pallet carries 1 kg: STABLE, but not acceptable.
   absl::StatusOr<v1::PlanPalletRequest> light = ReadPlanRequestFile(kOrder);

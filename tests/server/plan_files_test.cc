@@ -161,7 +161,7 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
   v1::Plan plan;
   absl::StatusOr<std::string> ignored = ReadForeignPlanFile(path, &plan);
   ASSERT_TRUE(ignored.ok()) << ignored.status();
-  EXPECT_EQ(*ignored, "planner, placements[0].pick_point");
+  EXPECT_EQ(*ignored, "placements[*].pick_point, planner");
   ASSERT_EQ(plan.placements_size(), 1);
   EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
   std::remove(path.c_str());
@@ -196,10 +196,30 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
       "placements": [{"sizeXMm": 400, "extra": [1]}]})");
   ignored = ReadForeignPlanFile(camel, &plan);
   ASSERT_TRUE(ignored.ok()) << ignored.status();
-  EXPECT_EQ(*ignored, "x, placements[0].extra");
+  EXPECT_EQ(*ignored, "placements[*].extra, x");
   EXPECT_EQ(plan.order_id(), "o1");
   EXPECT_EQ(plan.placements(0).size_x_mm(), 400);
   std::remove(camel.c_str());
+
+  // What protobuf's parser accepts (single quotes) is read; a key on every
+  // box is named once.
+  const std::string quotes = WriteText("foreign_quotes.json", R"({'order_id': 'o2',
+      "placements": [{"sku": "A", "grip": 1}, {"sku": "B", "grip": 2}]})");
+  ignored = ReadForeignPlanFile(quotes, &plan);
+  ASSERT_TRUE(ignored.ok()) << ignored.status();
+  EXPECT_EQ(*ignored, "placements[*].grip");
+  EXPECT_EQ(plan.order_id(), "o2");
+  EXPECT_EQ(plan.placements_size(), 2);
+  std::remove(quotes.c_str());
+
+  // Nested too deep for protobuf: an error that says so, not the unknown key.
+  const std::string deep = WriteText(
+      "foreign_deep.json", "{\"unk\": " + std::string(5000, '[') + std::string(5000, ']') + "}");
+  bad = ReadForeignPlanFile(deep, &plan);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("palletplan.v1.Plan"));
+  EXPECT_THAT(bad.status().message(), ::testing::Not(HasSubstr("Cannot find field")));
+  std::remove(deep.c_str());
 }
 
 TEST(PlanFiles, UnknownEnumNameIsRejected) {

@@ -9,7 +9,8 @@ add_executable(truss_tests
 )
 target_include_directories(truss_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(truss_tests PRIVATE PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}")
-target_link_libraries(truss_tests PRIVATE palletplan::truss GTest::gtest_main)
+target_link_libraries(truss_tests PRIVATE palletplan::truss nlohmann_json::nlohmann_json
+  GTest::gtest_main)
 gtest_discover_tests(truss_tests TEST_PREFIX "truss." DISCOVERY_TIMEOUT 60)
 
 # The bin replay (physics/truss_replay), when the physics library is built.

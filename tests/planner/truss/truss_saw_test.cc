@@ -5,6 +5,7 @@
 #include <string>
 
 #include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
 #include "planner/truss/truss_json.h"
 #include "planner/truss/truss_placer.h"
 #include "tests/planner/truss/truss_checker.h"
@@ -86,7 +87,7 @@ INSTANTIATE_TEST_SUITE_P(Saw, SawFileTest,
                          });
 
 TEST(TrussJsonTest, PlanJsonHasTheFormatsKeys) {
-  auto raw = ReadTrussJobFile(DataPath("saw-06.json"));
+  auto raw = ReadTrussJobFile(DataPath("saw-01.json"));
   ASSERT_TRUE(raw.ok()) << raw.status();
   auto job = BuildTrussJob(*raw);
   ASSERT_TRUE(job.ok());
@@ -96,6 +97,21 @@ TEST(TrussJsonTest, PlanJsonHasTheFormatsKeys) {
                           "\"verdict\"", "\"buffer_events\"", "\"status\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
+  // Every part has every key; outside a bin the box is zeros (the shape of
+  // palletd's truss plans).
+  int outside = 0;
+  const nlohmann::json doc = nlohmann::json::parse(json);
+  for (const auto& part : doc["parts"]) {
+    for (const char* key : {"x_mm", "y_mm", "z_mm", "size_x_mm", "size_y_mm", "size_z_mm",
+                            "layer", "stability_x", "stability_y", "reason"}) {
+      ASSERT_TRUE(part.contains(key)) << part["part_id"] << " " << key;
+    }
+    if (part["status"] == "IN_BIN") continue;
+    ++outside;
+    EXPECT_EQ(part["size_x_mm"], 0) << part["part_id"];
+    EXPECT_EQ(part["layer"], 0) << part["part_id"];
+  }
+  EXPECT_GT(outside, 0);  // saw-01 has parts too long for a bin
   EXPECT_TRUE(LooksLikeTrussJob("{\"bins\": {}, \"parts\": []}"));
   EXPECT_FALSE(LooksLikeTrussJob("{\"pallet\": {}, \"items\": []}"));
 }
@@ -111,7 +127,10 @@ TEST(TrussJsonTest, ParseErrorsNameTheKey) {
       "\"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
   ASSERT_FALSE(side.ok());
   EXPECT_EQ(side.status().message(),
-            "job: parts[0].side: unknown value \"UP\" (must be LEFT or RIGHT)");
+            "job: parts[0] (a).side: unknown value \"UP\" (must be LEFT or RIGHT)");
+  auto no_bins = ParseTrussJobJson("{\"parts\": []}");
+  ASSERT_FALSE(no_bins.ok());
+  EXPECT_EQ(no_bins.status().message(), "job: bins: required");
   auto missing = ParseTrussJobJson(
       "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
       "[{\"part_id\": \"a\", \"truss_id\": \"T\", \"side\": \"LEFT\", "

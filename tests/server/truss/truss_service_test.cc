@@ -117,6 +117,15 @@ TEST_F(TrussServiceTest, InvalidJobsNameThePartAndTheServerStaysUp) {
       {[](v1::PlanTrussRequest* r) { r->mutable_parts(2)->set_side(v1::TRUSS_SIDE_UNSPECIFIED); },
        "parts[2] (T1-RCT1).side: required: LEFT or RIGHT"},
       {[](v1::PlanTrussRequest* r) { r->clear_bins(); }, "bins: required"},
+      {[](v1::PlanTrussRequest* r) {
+         r->mutable_parts(2)->set_side(static_cast<v1::TrussSide>(7));
+       },
+       "parts[2] (T1-RCT1).side: unknown value 7 (must be LEFT or RIGHT)"},
+      {[](v1::PlanTrussRequest* r) {
+         r->mutable_parts(2)->set_role(static_cast<v1::TrussRole>(9));
+       },
+       "parts[2] (T1-RCT1).role: unknown value 9 (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or "
+       "WEB_SIDE)"},
       {[](v1::PlanTrussRequest* r) { r->mutable_parts(3)->set_part_id(r->parts(0).part_id()); },
        "parts[3] (T2-LWM2).part_id: duplicate of parts[0]"},
       {[](v1::PlanTrussRequest* r) { r->add_truss_ids("T1"); },
