@@ -136,22 +136,24 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   // Protobuf's lenient mode would also drop a misspelt enum value, so the
   // unknown keys are removed first (on the file read by protobuf's own
   // parser, as a Struct) and what is left is read strictly.
+  const std::string& plan_type = plan->GetDescriptor()->full_name();
   if (NestingDepth(text) > kMaxForeignDepth) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not a valid palletplan.v1.Plan (JSON): ",
-                                                   "nested deeper than ", kMaxForeignDepth,
-                                                   " levels"));
+    return absl::InvalidArgumentError(absl::StrCat(path, ": not a valid ", plan_type,
+                                                   " (JSON): nested deeper than ",
+                                                   kMaxForeignDepth, " levels"));
   }
   google::protobuf::Struct json;
   if (const absl::Status s = Parse(text, path, /*ignore_unknown=*/false, &json); !s.ok()) {
-    // Not even JSON protobuf reads as an object (e.g. nested too deep).
-    return absl::Status(s.code(), absl::StrReplaceAll(s.message(),
-                                                      {{json.GetDescriptor()->full_name(),
-                                                        plan->GetDescriptor()->full_name()}}));
+    // The error as a plan's, not a Struct's.
+    return absl::Status(s.code(), absl::StrReplaceAll(
+                                      s.message(), {{json.GetDescriptor()->full_name(), plan_type}}));
   }
   std::set<std::string> removed;
   DropUnknownKeys(json, *plan->GetDescriptor(), "", removed);
   std::string cleaned;
-  if (!google::protobuf::util::MessageToJsonString(json, &cleaned).ok()) return strict;
+  if (const auto s = google::protobuf::util::MessageToJsonString(json, &cleaned); !s.ok()) {
+    return absl::InternalError(absl::StrCat(path, ": ", s.message().as_string()));
+  }
   RETURN_IF_ERROR(Parse(cleaned, path, /*ignore_unknown=*/false, plan));
   return absl::StrJoin(removed, ", ");
 }
