@@ -145,8 +145,8 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   google::protobuf::Struct json;
   if (const absl::Status s = Parse(text, path, /*ignore_unknown=*/false, &json); !s.ok()) {
     // The error as a plan's, not a Struct's.
-    return absl::Status(s.code(), absl::StrReplaceAll(
-                                      s.message(), {{json.GetDescriptor()->full_name(), plan_type}}));
+    const std::string& struct_type = json.GetDescriptor()->full_name();
+    return absl::Status(s.code(), absl::StrReplaceAll(s.message(), {{struct_type, plan_type}}));
   }
   std::set<std::string> removed;
   DropUnknownKeys(json, *plan->GetDescriptor(), "", removed);
