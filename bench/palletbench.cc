@@ -36,6 +36,7 @@
 #include "planner/metrics.h"
 #include "planner/order.h"
 #include "planner/plan_checker.h"
+#include "planner/status.h"
 #include "planner/sequence/loading_sequence.h"
 #include "planner/truss/truss_json.h"
 #include "server/pipeline.h"
@@ -44,69 +45,71 @@
 namespace palletplan {
 namespace {
 
-// One summary line for one order, or an error line. Runs in the child.
-std::string RunOrder(const std::string& path, const std::string& out_dir,
-                     const PipelineOptions& options) {
+// The summary fields of one order after its name, up to and with `seconds`
+// (`head`) and after peak RSS (`tail`), or the error. Runs in the child.
+struct OrderFields {
+  std::string head, tail;
+};
+absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string& out_dir,
+                                     const PipelineOptions& options) {
   const std::string name = std::filesystem::path(path).stem().string();
-  absl::StatusOr<RawOrder> raw = ReadOrderFile(path);
-  if (!raw.ok()) return bench::CsvErrorLine(name, raw.status().ToString());
+  ASSIGN_OR_RETURN(const RawOrder raw, ReadOrderFile(path));
   OrderLimits limits;
   limits.max_boxes = 100000;
-  absl::StatusOr<Order> order = BuildOrder(*raw, limits);
-  if (!order.ok()) return bench::CsvErrorLine(name, order.status().ToString());
+  ASSIGN_OR_RETURN(const Order order, BuildOrder(raw, limits));
   const auto start = std::chrono::steady_clock::now();
-  absl::StatusOr<VerifiedPlan> result = PlanAndVerify(*order, options);
+  ASSIGN_OR_RETURN(const VerifiedPlan result, PlanAndVerify(order, options));
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!result.ok()) return bench::CsvErrorLine(name, result.status().ToString());
-  const Plan& plan = result->plan;
-  const physics::StabilityReport& report = result->report;
-  const std::vector<std::string> errors = CheckPlan(*order, plan);
+  const Plan& plan = result.plan;
+  const physics::StabilityReport& report = result.report;
+  const std::vector<std::string> errors = CheckPlan(order, plan);
   for (const std::string& e : errors) std::cerr << name << ": check: " << e << "\n";
   const std::string out = (std::filesystem::path(out_dir) / (name + ".plan.json")).string();
-  if (absl::Status s = WritePlanFile(out, plan, report); !s.ok())
-    return bench::CsvErrorLine(name, s.ToString());
+  RETURN_IF_ERROR(WritePlanFile(out, plan, report));
   const PlanMetrics& m = plan.metrics;
-  const double utilisation = Utilisation(plan);
-  return absl::StrFormat("%s,%d,%d,%.4f,%.3f,%.3f,%.3f,%s,%.3f,%d,%d,%s,%.4f,%d,%.3f",
-                         bench::CsvField(name),
-                         m.boxes_ordered, m.boxes_stacked, m.stack_density, m.avg_box_support,
-                         m.avg_face_contacts, m.runtime_s, physics::VerdictName(report.verdict),
-                         report.wall_s, errors.size(), plan.best_k,
-                         plan.robot_packable ? "yes" : "no", utilisation, plan.attempts, total_s);
+  OrderFields f;
+  f.head = absl::StrFormat("%d,%d,%.4f,%.3f,%.3f,%.3f", m.boxes_ordered, m.boxes_stacked,
+                           m.stack_density, m.avg_box_support, m.avg_face_contacts, m.runtime_s);
+  f.tail = absl::StrFormat("%s,%.3f,%d,%d,%s,%.4f,%d,%.3f", physics::VerdictName(report.verdict),
+                           report.wall_s, errors.size(), plan.best_k,
+                           plan.robot_packable ? "yes" : "no", Utilisation(plan), plan.attempts,
+                           total_s);
+  return f;
 }
 
-// Runs RunOrder in a child; returns its line with the child's peak RSS (MiB)
-// inserted after the seconds column.
+// Runs RunOrder in a child; returns the order's summary line with the child's
+// peak RSS (MiB) after `seconds`, or its error line. `failed` is set on errors.
 std::string RunInChild(const std::string& path, const std::string& out_dir,
-                       const PipelineOptions& options) {
-  int fds[2];
+                       const PipelineOptions& options, bool* failed) {
   const std::string name = std::filesystem::path(path).stem().string();
+  *failed = true;
+  int fds[2];
   if (pipe(fds) != 0) return bench::CsvErrorLine(name, "pipe failed");
   const pid_t pid = fork();
   if (pid == 0) {
     close(fds[0]);
-    const std::string line = RunOrder(path, out_dir, options);
-    if (write(fds[1], line.data(), line.size()) < 0) _exit(2);
+    // "+head\ntail" or "-error".
+    const absl::StatusOr<OrderFields> f = RunOrder(path, out_dir, options);
+    const std::string msg = f.ok() ? "+" + f->head + "\n" + f->tail : "-" + f.status().ToString();
+    if (write(fds[1], msg.data(), msg.size()) < 0) _exit(2);
     _exit(0);
   }
   close(fds[1]);
-  std::string line;
+  std::string msg;
   char buf[4096];
-  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) line.append(buf, n);
+  for (ssize_t n; (n = read(fds[0], buf, sizeof buf)) > 0;) msg.append(buf, n);
   close(fds[0]);
   int status = 0;
   struct rusage usage {};
   wait4(pid, &status, 0, &usage);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0 || msg.empty())
     return bench::CsvErrorLine(name, "child crashed");
-  if (line.find(",ERROR,") != std::string::npos) return line;
-  // Insert peak RSS after the 7th column (seconds).
-  size_t pos = 0;
-  for (int c = 0; c < 7 && pos != std::string::npos; ++c) pos = line.find(',', pos + 1);
-  const std::string rss = absl::StrFormat("%.1f", usage.ru_maxrss / 1024.0);
-  if (pos == std::string::npos) return line;
-  return line.substr(0, pos) + "," + rss + line.substr(pos);
+  if (msg[0] != '+') return bench::CsvErrorLine(name, msg.substr(1));
+  const size_t nl = msg.find('\n');
+  *failed = false;
+  return absl::StrFormat("%s,%s,%.1f,%s", bench::CsvField(name), msg.substr(1, nl - 1),
+                         usage.ru_maxrss / 1024.0, msg.substr(nl + 1));
 }
 
 }  // namespace
@@ -126,7 +129,7 @@ int main(int argc, char** argv) {
   app.add_option("--k-max", b.k_max, "largest k of the sweep")->capture_default_str();
   app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
   app.add_option("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
-  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size")->capture_default_str();
+  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm")->capture_default_str();
   app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
                  "heights within this count as one level, mm")->capture_default_str();
   app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
@@ -213,8 +216,9 @@ int main(int argc, char** argv) {
       std::cout << line << std::endl;
       continue;
     }
-    const std::string line = RunInChild(f, out_dir, options);
-    if (line.find(",ERROR,") != std::string::npos) ++failures;
+    bool failed = false;
+    const std::string line = RunInChild(f, out_dir, options, &failed);
+    failures += failed;
     csv << line << "\n";
     csv.flush();
     std::cout << line << std::endl;

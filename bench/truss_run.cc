@@ -62,6 +62,7 @@ std::string TrussCsvLine(const TrussRun& r) {
       "%s,%d,%d,%d,%d,%d/%d,%.3f,%.3f,%.3f,%.3f,", CsvField(r.name), r.plan.parts.size(), r.in_bin,
       r.in_buffer, r.not_placed, r.stable_bins, r.plan.bins.size(), r.plan_s * 1e3,
       r.replay_s * 1e3, r.total_s * 1e3, r.cpu_s * 1e3);
+  std::string bins;  // one field: the bins, space-separated
   for (size_t i = 0; i < r.plan.bins.size(); ++i) {
     const truss::TrussBin& b = r.plan.bins[i];
     auto side = [](const truss::SideMetrics& m) {
@@ -69,9 +70,10 @@ std::string TrussCsvLine(const TrussRun& r) {
                              100 * m.in_bin_volume_utilisation, 100 * m.in_bin_packing_density,
                              100 * m.overall_packing_density);
     };
-    line += absl::StrFormat("%s%s:%s|%s:%s", i ? " " : "", b.truss_id, side(b.left),
+    bins += absl::StrFormat("%s%s:%s|%s:%s", i ? " " : "", b.truss_id, side(b.left),
                             side(b.right), b.verification.verdict);
   }
+  line += CsvField(bins);
   return line;
 }
 

@@ -11,7 +11,6 @@
 #include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
-#include "absl/strings/str_replace.h"
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/struct.pb.h"
@@ -79,9 +78,10 @@ int NestingDepth(absl::string_view text) {
   return deepest;
 }
 
-// Deeper than this, a foreign plan is rejected before it is read as a Struct
-// (protobuf's Struct reader slows down with the square of the depth).
-constexpr int kMaxForeignDepth = 100;
+// Deeper than this, a foreign plan with unknown keys is rejected: protobuf
+// reads it as a Struct to check it, and a Struct spends up to three of
+// protobuf's 100 nesting levels on each JSON level.
+constexpr int kMaxForeignDepth = 32;
 
 // The field of `d` named `key` (its proto or its JSON name), or nullptr.
 const google::protobuf::FieldDescriptor* FieldNamed(const google::protobuf::Descriptor& d,
@@ -92,32 +92,47 @@ const google::protobuf::FieldDescriptor* FieldNamed(const google::protobuf::Desc
   return nullptr;
 }
 
-// Removes from the JSON object `o` every key that names no field of `d`, in
-// nested messages too, and adds the removed keys' paths to `removed` (array
-// elements as [*]). Map fields and well-known types keep their own JSON and
-// are left as they are.
-void DropUnknownKeys(google::protobuf::Struct& o, const google::protobuf::Descriptor& d,
-                     const std::string& path, std::set<std::string>& removed) {
-  auto& fields = *o.mutable_fields();
-  for (auto it = fields.begin(); it != fields.end();) {
-    const google::protobuf::FieldDescriptor* f = FieldNamed(d, it->first);
-    const std::string here = path.empty() ? it->first : absl::StrCat(path, ".", it->first);
+// What a plan file from another planner holds besides a plan: the paths of
+// keys that name no field (array elements as [*]), and enum values given as
+// names that name no value (protobuf's lenient reader would drop them).
+struct Survey {
+  std::set<std::string> unknown_keys;
+  std::set<std::string> bad_enums;  // "path: unknown value \"X\""
+};
+
+void SurveyObject(const google::protobuf::Struct& o, const google::protobuf::Descriptor& d,
+                  const std::string& path, Survey& out);
+
+// `v` is the JSON of field `f` (or of one element of it) at `path`.
+void SurveyValue(const google::protobuf::Value& v, const google::protobuf::FieldDescriptor& f,
+                 const std::string& path, Survey& out) {
+  if (v.has_list_value()) {
+    for (const google::protobuf::Value& e : v.list_value().values())
+      SurveyValue(e, f, path + "[*]", out);
+    return;
+  }
+  if (f.enum_type() != nullptr && v.has_string_value() &&
+      f.enum_type()->FindValueByName(v.string_value()) == nullptr) {
+    out.bad_enums.insert(absl::StrCat(path, ": unknown value \"", v.string_value(), "\""));
+  }
+  // Map fields and well-known types have JSON of their own.
+  const google::protobuf::Descriptor* m = f.message_type();
+  if (m != nullptr && !f.is_map() && !absl::StartsWith(m->full_name(), "google.protobuf.") &&
+      v.has_struct_value()) {
+    SurveyObject(v.struct_value(), *m, path, out);
+  }
+}
+
+void SurveyObject(const google::protobuf::Struct& o, const google::protobuf::Descriptor& d,
+                  const std::string& path, Survey& out) {
+  for (const auto& [key, value] : o.fields()) {
+    const std::string here = path.empty() ? key : absl::StrCat(path, ".", key);
+    const google::protobuf::FieldDescriptor* f = FieldNamed(d, key);
     if (f == nullptr) {
-      removed.insert(here);
-      it = fields.erase(it);
-      continue;
+      out.unknown_keys.insert(here);
+    } else {
+      SurveyValue(value, *f, here, out);
     }
-    const google::protobuf::Descriptor* m = f->message_type();
-    if (m != nullptr && !f->is_map() && !absl::StartsWith(m->full_name(), "google.protobuf.")) {
-      google::protobuf::Value& v = it->second;
-      if (v.has_struct_value()) DropUnknownKeys(*v.mutable_struct_value(), *m, here, removed);
-      if (v.has_list_value()) {
-        for (google::protobuf::Value& e : *v.mutable_list_value()->mutable_values())
-          if (e.has_struct_value())
-            DropUnknownKeys(*e.mutable_struct_value(), *m, here + "[*]", removed);
-      }
-    }
-    ++it;
   }
 }
 
@@ -133,29 +148,31 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
   if (strict.ok()) return std::string();
   if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;
-  // Protobuf's lenient mode would also drop a misspelt enum value, so the
-  // unknown keys are removed first (on the file read by protobuf's own
-  // parser, as a Struct) and what is left is read strictly.
+  // Protobuf's lenient reader, which the values are read with, would also
+  // drop a misspelt enum value; so the file is first read as a Struct (by the
+  // same parser) and checked against the plan's fields.
   const std::string& plan_type = plan->GetDescriptor()->full_name();
+  const std::string cannot_check =
+      absl::StrCat(path, ": has keys unknown to ", plan_type, " and cannot be checked: ");
   if (NestingDepth(text) > kMaxForeignDepth) {
-    return absl::InvalidArgumentError(absl::StrCat(path, ": not a valid ", plan_type,
-                                                   " (JSON): nested deeper than ",
-                                                   kMaxForeignDepth, " levels"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(cannot_check, "nested deeper than ", kMaxForeignDepth, " levels"));
   }
   google::protobuf::Struct json;
   if (const absl::Status s = Parse(text, path, /*ignore_unknown=*/false, &json); !s.ok()) {
-    // The error as a plan's, not a Struct's.
-    const std::string& struct_type = json.GetDescriptor()->full_name();
-    return absl::Status(s.code(), absl::StrReplaceAll(s.message(), {{struct_type, plan_type}}));
+    // E.g. a key given twice. Protobuf's text: "... (JSON): (fields[1]) what".
+    absl::string_view what = s.message();
+    what.remove_prefix(std::min(what.size(), what.find("(JSON): ") + 8));
+    if (absl::StartsWith(what, "(")) what.remove_prefix(std::min(what.size(), what.find(") ") + 2));
+    return absl::InvalidArgumentError(absl::StrCat(cannot_check, what));
   }
-  std::set<std::string> removed;
-  DropUnknownKeys(json, *plan->GetDescriptor(), "", removed);
-  std::string cleaned;
-  if (const auto s = google::protobuf::util::MessageToJsonString(json, &cleaned); !s.ok()) {
-    return absl::InternalError(absl::StrCat(path, ": ", s.message().as_string()));
+  Survey survey;
+  SurveyObject(json, *plan->GetDescriptor(), "", survey);
+  if (!survey.bad_enums.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(path, ": ", *survey.bad_enums.begin()));
   }
-  RETURN_IF_ERROR(Parse(cleaned, path, /*ignore_unknown=*/false, plan));
-  return absl::StrJoin(removed, ", ");
+  RETURN_IF_ERROR(Parse(text, path, /*ignore_unknown=*/true, plan));
+  return absl::StrJoin(survey.unknown_keys, ", ");
 }
 
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {

@@ -41,7 +41,9 @@ absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Mess
 // (other planners add their own); any other error, a misspelt enum value
 // included, is one as ReadJsonFile gives it. Returns "" or, when fields were
 // ignored, their paths in alphabetical order, array elements as [*]
-// ("placements[*].pick_point, planner"), for a warning.
+// ("placements[*].pick_point, planner"), for a warning. Values are read as
+// protobuf reads them. A file with unknown keys that also gives a key twice or
+// nests deeper than 32 levels is an error (it cannot be checked).
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
 
 // An order file with its options.

@@ -33,14 +33,17 @@ std::optional<truss::PartRole> RoleFrom(v1::TrussRole r) {
 absl::Status CheckEnumNumbers(const v1::PlanTrussRequest& request) {
   for (int i = 0; i < request.parts_size(); ++i) {
     const v1::TrussPart& p = request.parts(i);
-    const std::string name = "parts[" + std::to_string(i) + "] (" + p.part_id() + ")";
+    auto name = [&] {
+      return "parts[" + std::to_string(i) + "]" +
+             (p.part_id().empty() ? std::string() : " (" + p.part_id() + ")");
+    };
     if (p.side() != v1::TRUSS_SIDE_UNSPECIFIED && !SideFrom(p.side())) {
-      return absl::InvalidArgumentError(name + ".side: unknown value " +
+      return absl::InvalidArgumentError(name() + ".side: unknown value " +
                                         std::to_string(p.side()) + " (must be LEFT or RIGHT)");
     }
     if (p.role() != v1::TRUSS_ROLE_UNSPECIFIED && !RoleFrom(p.role())) {
       return absl::InvalidArgumentError(
-          name + ".role: unknown value " + std::to_string(p.role()) +
+          name() + ".role: unknown value " + std::to_string(p.role()) +
           " (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
     }
   }

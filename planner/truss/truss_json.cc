@@ -170,7 +170,7 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text, const std
                             {"width_mm", &r.width_mm},
                             {"thickness_mm", &r.thickness_mm},
                             {"weight_kg", &r.weight_kg}}) {
-      if (auto s = GetNumber(p, key, source, path, out); !s.ok()) return s;
+      if (auto s = GetNumber(p, key, source, part, out); !s.ok()) return s;
     }
     raw.parts.push_back(std::move(r));
   }

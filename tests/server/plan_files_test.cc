@@ -220,6 +220,37 @@ TEST(PlanFiles, AForeignPlanMayCarryFieldsOfItsOwn) {
   EXPECT_THAT(bad.status().message(), HasSubstr("palletplan.v1.Plan"));
   EXPECT_THAT(bad.status().message(), ::testing::Not(HasSubstr("Cannot find field")));
   std::remove(deep.c_str());
+
+  // Data of its own nested 20 deep is fine; 40 deep is said to be too deep.
+  for (int depth : {20, 40}) {
+    const std::string nested = WriteText(
+        "foreign_nested.json", R"({"placements": [{"sku": "A"}], "unk": )" +
+                                   std::string(depth, '[') + std::string(depth, ']') + "}");
+    bad = ReadForeignPlanFile(nested, &plan);
+    EXPECT_EQ(bad.ok(), depth == 20) << depth << " " << bad.status();
+    if (!bad.ok()) {
+      EXPECT_THAT(bad.status().message(), HasSubstr("nested deeper than 32 levels"));
+    }
+    std::remove(nested.c_str());
+  }
+
+  // Values are read as protobuf reads them: of a field given under both its
+  // names, the last one counts.
+  const std::string both = WriteText(
+      "foreign_both.json", R"({"zz": 1, "order_id": "b", "orderId": "a", "placements": []})");
+  ignored = ReadForeignPlanFile(both, &plan);
+  ASSERT_TRUE(ignored.ok()) << ignored.status();
+  EXPECT_EQ(plan.order_id(), "a");
+  std::remove(both.c_str());
+
+  // A key given twice cannot be checked: a plain error, no Struct internals.
+  const std::string twice =
+      WriteText("foreign_twice.json", R"({"zz": 1, "order_id": "a", "order_id": "b"})");
+  bad = ReadForeignPlanFile(twice, &plan);
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(bad.status().message(), HasSubstr("cannot be checked: order_id: Repeated map key"));
+  EXPECT_THAT(bad.status().message(), ::testing::Not(HasSubstr("fields[")));
+  std::remove(twice.c_str());
 }
 
 TEST(PlanFiles, UnknownEnumNameIsRejected) {
