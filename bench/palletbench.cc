@@ -129,27 +129,37 @@ int main(int argc, char** argv) {
   app.add_option("--k-max", b.k_max, "largest k of the sweep")->capture_default_str();
   app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
   app.add_option("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
-  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm")->capture_default_str();
+  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm")
+      ->capture_default_str();
   app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
-                 "heights within this count as one level, mm")->capture_default_str();
+                 "heights within this count as one level, mm")
+      ->capture_default_str();
   app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
   app.add_option("--com-margin", b.com_margin_fraction,
-                 "statics margin past the centre of mass, fraction of a side")->capture_default_str();
-  app.add_option("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion")->capture_default_str();
+                 "statics margin past the centre of mass, fraction of a side")
+      ->capture_default_str();
+  app.add_option("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion")
+      ->capture_default_str();
   app.add_option("--w-sides-supported,--w-sides", b.w_sides_supported,
-                 "weight of the sides-supported criterion")->capture_default_str();
+                 "weight of the sides-supported criterion")
+      ->capture_default_str();
   app.add_option("--w-surface-support,--w-surface", b.w_surface_support,
-                 "weight of the surface-support criterion")->capture_default_str();
-  app.add_option("--w-base-height", b.w_base_height, "weight of the base-height criterion")->capture_default_str();
+                 "weight of the surface-support criterion")
+      ->capture_default_str();
+  app.add_option("--w-base-height", b.w_base_height, "weight of the base-height criterion")
+      ->capture_default_str();
   app.add_option("--w-volume", b.w_volume, "weight of the volume criterion")->capture_default_str();
   app.add_option("--base-support-min-fraction", b.base_support_min_fraction,
                  "share of the base a box below must carry to count as a support")
       ->capture_default_str();
   app.add_option("--min-base-support", b.min_base_support_fraction,
-                 "minimum supported share of a base")->capture_default_str();
-  app.add_option("--w-density", b.w_density, "weight of stack density in the global score")->capture_default_str();
+                 "minimum supported share of a base")
+      ->capture_default_str();
+  app.add_option("--w-density", b.w_density, "weight of stack density in the global score")
+      ->capture_default_str();
   app.add_option("--support-divisor", b.support_divisor,
-                 "divisor of avg box support in the global score")->capture_default_str();
+                 "divisor of avg box support in the global score")
+      ->capture_default_str();
   const std::map<std::string, DensityBounds> kBounds = {{"stack", DensityBounds::kStack},
                                                         {"pallet", DensityBounds::kPallet}};
   app.add_option("--density-bounds", b.density_bounds,
@@ -166,11 +176,13 @@ int main(int argc, char** argv) {
   app.add_option("--sweep-choice", b.sweep_choice,
                  "run of the k sweep returned: score (best GlobalScore, default) or volume")
       ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
-  app.add_option("--robot", robot, "one-sided, multi-sided or top-front (any case, - or _)")->capture_default_str();
+  app.add_option("--robot", robot, "one-sided, multi-sided or top-front (any case, - or _)")
+      ->capture_default_str();
   app.add_flag("--robot-constraint", options.robot_constraint,
                "robot-packability as a hard constraint on drops");
   app.add_flag("--no-verify", no_verify, "skip the physics replay");
-  app.add_flag("--no-transport-test,--no-transport", no_transport, "skip the transport test of the replay");
+  app.add_flag("--no-transport-test,--no-transport", no_transport,
+               "skip the transport test of the replay");
   bool no_replan = false;
   app.add_flag("--no-replan-unstable", no_replan,
                "return an UNSTABLE plan as it is (no re-plan with stricter statics)");
