@@ -274,7 +274,9 @@ absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
   text << in.rdbuf();
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
   v1::JobRequest job;
-  if (j.is_object() && j.contains("parts") && j.contains("bins")) {
+  // A truss job as palletbench tells it (truss::LooksLikeTrussJob): a key a
+  // pallet order never has, so a truss job without `bins` says so.
+  if (j.is_object() && (j.contains("parts") || j.contains("bins"))) {
     job.mutable_truss()->set_job_json(text.str());
     return job;
   }

@@ -187,7 +187,7 @@ absl::StatusOr<RawTrussJob> ReadTrussJobFile(const std::string& path) {
 
 bool LooksLikeTrussJob(const std::string& text) {
   json doc = json::parse(text, nullptr, false);
-  return doc.is_object() && doc.contains("parts") && doc.contains("bins");
+  return doc.is_object() && (doc.contains("parts") || doc.contains("bins"));
 }
 
 std::string TrussPlanToJson(const TrussJob& job, const TrussPlan& plan, bool pretty) {

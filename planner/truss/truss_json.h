@@ -21,8 +21,9 @@ absl::StatusOr<RawTrussJob> ParseTrussJobJson(const std::string& text,
 // Reads and parses a file; NOT_FOUND when it cannot be opened.
 absl::StatusOr<RawTrussJob> ReadTrussJobFile(const std::string& path);
 
-// True when `text` is a JSON object with the truss job keys `parts` and `bins`
-// (how palletbench tells a truss job from a pallet order).
+// True when `text` is a JSON object with a truss job key, `parts` or `bins`,
+// which a pallet order never has (how palletbench tells a truss job from a
+// pallet order; a truss job that lacks one of them then says which).
 bool LooksLikeTrussJob(const std::string& text);
 
 // The plan in the FORMATS.md truss plan shape: job_id, bin size, parts[] (one

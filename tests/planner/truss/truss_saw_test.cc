@@ -113,6 +113,7 @@ TEST(TrussJsonTest, PlanJsonHasTheFormatsKeys) {
   }
   EXPECT_GT(outside, 0);  // saw-01 has parts too long for a bin
   EXPECT_TRUE(LooksLikeTrussJob("{\"bins\": {}, \"parts\": []}"));
+  EXPECT_TRUE(LooksLikeTrussJob("{\"parts\": []}"));  // then "bins: required"
   EXPECT_FALSE(LooksLikeTrussJob("{\"pallet\": {}, \"items\": []}"));
 }
 
