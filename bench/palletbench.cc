@@ -126,40 +126,31 @@ int main(int argc, char** argv) {
   bool no_verify = false, no_transport = false;
   app.add_option("orders", files, "order files (FORMATS.md pallet order JSON)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
-  app.add_option("--k-max", b.k_max, "largest k of the sweep")->capture_default_str();
-  app.add_option("--k-step", b.k_step, "step of the sweep")->capture_default_str();
-  app.add_option("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)")->capture_default_str();
-  app.add_option("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm")
-      ->capture_default_str();
-  app.add_option("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
-                 "heights within this count as one level, mm")
-      ->capture_default_str();
-  app.add_option("--threads", b.threads, "sweep threads (0 = all cores)")->capture_default_str();
-  app.add_option("--com-margin", b.com_margin_fraction,
-                 "statics margin past the centre of mass, fraction of a side")
-      ->capture_default_str();
-  app.add_option("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion")
-      ->capture_default_str();
-  app.add_option("--w-sides-supported,--w-sides", b.w_sides_supported,
-                 "weight of the sides-supported criterion")
-      ->capture_default_str();
-  app.add_option("--w-surface-support,--w-surface", b.w_surface_support,
-                 "weight of the surface-support criterion")
-      ->capture_default_str();
-  app.add_option("--w-base-height", b.w_base_height, "weight of the base-height criterion")
-      ->capture_default_str();
-  app.add_option("--w-volume", b.w_volume, "weight of the volume criterion")->capture_default_str();
-  app.add_option("--base-support-min-fraction", b.base_support_min_fraction,
-                 "share of the base a box below must carry to count as a support")
-      ->capture_default_str();
-  app.add_option("--min-base-support", b.min_base_support_fraction,
-                 "minimum supported share of a base")
-      ->capture_default_str();
-  app.add_option("--w-density", b.w_density, "weight of stack density in the global score")
-      ->capture_default_str();
-  app.add_option("--support-divisor", b.support_divisor,
-                 "divisor of avg box support in the global score")
-      ->capture_default_str();
+  // A number option, its default shown in --help.
+  auto number = [&app](const char* names, auto& value, const char* help) {
+    app.add_option(names, value, help)->capture_default_str();
+  };
+  number("--k-max", b.k_max, "largest k of the sweep");
+  number("--k-step", b.k_step, "step of the sweep");
+  number("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)");
+  number("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm");
+  number("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
+         "heights within this count as one level, mm");
+  number("--threads", b.threads, "sweep threads (0 = all cores)");
+  number("--com-margin", b.com_margin_fraction,
+         "statics margin past the centre of mass, fraction of a side");
+  number("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion");
+  number("--w-sides-supported,--w-sides", b.w_sides_supported,
+         "weight of the sides-supported criterion");
+  number("--w-surface-support,--w-surface", b.w_surface_support,
+         "weight of the surface-support criterion");
+  number("--w-base-height", b.w_base_height, "weight of the base-height criterion");
+  number("--w-volume", b.w_volume, "weight of the volume criterion");
+  number("--base-support-min-fraction", b.base_support_min_fraction,
+         "share of the base a box below must carry to count as a support");
+  number("--min-base-support", b.min_base_support_fraction, "minimum supported share of a base");
+  number("--w-density", b.w_density, "weight of stack density in the global score");
+  number("--support-divisor", b.support_divisor, "divisor of avg box support in the global score");
   const std::map<std::string, DensityBounds> kBounds = {{"stack", DensityBounds::kStack},
                                                         {"pallet", DensityBounds::kPallet}};
   app.add_option("--density-bounds", b.density_bounds,

@@ -122,20 +122,22 @@ TEST(TrussJsonTest, ParseErrorsNameTheKey) {
                                "job.json");
   ASSERT_FALSE(bad.ok());
   EXPECT_EQ(bad.status().message(), "job.json: parts[0].length_mm: must be a number");
-  auto side = ParseTrussJobJson(
-      "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
-      "[{\"part_id\": \"a\", \"truss_id\": \"T\", \"side\": \"UP\", \"role\": \"WEB_SIDE\", "
-      "\"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
+  // A job of one part "a" with the given side / role keys.
+  auto one_part = [](const std::string& side_and_role) {
+    return ParseTrussJobJson(
+        "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
+        "[{\"part_id\": \"a\", \"truss_id\": \"T\", " +
+        side_and_role +
+        " \"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
+  };
+  auto side = one_part("\"side\": \"UP\", \"role\": \"WEB_SIDE\",");
   ASSERT_FALSE(side.ok());
   EXPECT_EQ(side.status().message(),
             "job: parts[0] (a).side: unknown value \"UP\" (must be LEFT or RIGHT)");
   auto no_bins = ParseTrussJobJson("{\"parts\": []}");
   ASSERT_FALSE(no_bins.ok());
   EXPECT_EQ(no_bins.status().message(), "job: bins: required");
-  auto missing = ParseTrussJobJson(
-      "{\"bins\": {\"count\": 4, \"length_mm\": 3000, \"width_mm\": 600}, \"parts\": "
-      "[{\"part_id\": \"a\", \"truss_id\": \"T\", \"side\": \"LEFT\", "
-      "\"length_mm\": 1, \"width_mm\": 1, \"thickness_mm\": 1, \"weight_kg\": 1}]}");
+  auto missing = one_part("\"side\": \"LEFT\",");
   ASSERT_TRUE(missing.ok()) << missing.status();
   auto job = BuildTrussJob(*missing);
   ASSERT_FALSE(job.ok());
