@@ -7,6 +7,12 @@ add_library(palletplan_planner
   pallet_planner.cc
   metrics.cc
   plan_checker.cc
+  statics.cc
+  top_surface.cc
+  layer_patterns.cc
+  robot_access.cc
+  lookahead_state.cc
+  lookahead_planner.cc
 )
 add_library(palletplan::planner ALIAS palletplan_planner)
 target_include_directories(palletplan_planner PUBLIC ${PROJECT_SOURCE_DIR})

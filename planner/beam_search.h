@@ -10,6 +10,16 @@
 //   uint64_t Key(const State& parent, const Child&);  // dedupe key of the child
 //   State Make(const State& parent, const Child&);
 //   double Score(const State&);                       // of a built state
+// Optionally (a scheme whose scores are expensive, e.g. look-ahead):
+//   void ScoreAll(const std::vector<State>& beam, const std::vector<int>& parents,
+//                 const std::vector<Child*>& children, std::vector<double>& scores);
+//       scores every child of an iteration at once (it may do so in
+//       parallel); children are then deduplicated (the first generated of a
+//       key wins) before they are scored, so each distinct state is scored
+//       once. Score(parent, child) is not called.
+//   bool Exhausted();
+//       checked before each iteration: true ends the search as a stop does
+//       (best_frontier set), with stopped = kNone and exhausted = true.
 #pragma once
 
 #include <algorithm>
@@ -28,6 +38,7 @@ struct BeamResult {
   std::optional<State> best_frontier;  // best state of the last beam (set when stopped)
   int iterations = 0;
   StopReason stopped = StopReason::kNone;
+  bool exhausted = false;  // Scheme::Exhausted() ended it
 };
 
 // Runs the beam of `width` states from `root` until no state has children.
@@ -56,15 +67,29 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
   };
   std::vector<Entry> entries;
   std::vector<Child> children;
+  constexpr bool kBatch = requires(const std::vector<State>& b, const std::vector<int>& p,
+                                   const std::vector<Child*>& c, std::vector<double>& s) {
+    scheme.ScoreAll(b, p, c, s);
+  };
+  auto frontier = [&] {
+    auto best = std::max_element(beam.begin(), beam.end(), [&](const State& a, const State& b) {
+      return scheme.Score(a) < scheme.Score(b);
+    });
+    result.best_frontier = std::move(*best);
+  };
   while (!beam.empty()) {
+    if constexpr (requires { scheme.Exhausted(); }) {
+      if (scheme.Exhausted()) {
+        result.exhausted = true;
+        frontier();
+        return result;
+      }
+    }
     entries.clear();
     for (int p = 0; p < static_cast<int>(beam.size()); ++p) {
       if (StopReason r = stop.Poll(); r != StopReason::kNone) {
         result.stopped = r;
-        auto best = std::max_element(beam.begin(), beam.end(), [&](const State& a, const State& b) {
-          return scheme.Score(a) < scheme.Score(b);
-        });
-        result.best_frontier = std::move(*best);
+        frontier();
         return result;
       }
       children.clear();
@@ -78,9 +103,40 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
         continue;
       }
       for (Child& c : children) {
-        const double s = scheme.Score(beam[p], c);
-        const double t = scheme.Tiebreak(c);
-        entries.push_back({p, std::move(c), s, t});
+        if constexpr (kBatch) {
+          entries.push_back({p, std::move(c), 0, 0});
+        } else {
+          const double s = scheme.Score(beam[p], c);
+          const double t = scheme.Tiebreak(c);
+          entries.push_back({p, std::move(c), s, t});
+        }
+      }
+    }
+    if constexpr (kBatch) {
+      // Distinct children only (the first generated of a key), then scored
+      // together.
+      std::unordered_map<uint64_t, int> seen;
+      std::vector<Entry> distinct;
+      for (Entry& e : entries)
+        if (seen.emplace(scheme.Key(beam[e.parent], e.child), 0).second)
+          distinct.push_back(std::move(e));
+      entries = std::move(distinct);
+      std::vector<int> parents;
+      std::vector<Child*> batch;
+      for (Entry& e : entries) {
+        parents.push_back(e.parent);
+        batch.push_back(&e.child);
+      }
+      std::vector<double> scores(entries.size(), 0);
+      scheme.ScoreAll(beam, parents, batch, scores);
+      if (StopReason r = stop.Poll(); r != StopReason::kNone) {
+        result.stopped = r;
+        frontier();
+        return result;
+      }
+      for (size_t e = 0; e < entries.size(); ++e) {
+        entries[e].score = scores[e];
+        entries[e].tiebreak = scheme.Tiebreak(entries[e].child);
       }
     }
     // Duplicate states (same key) are removed before selection; the first
@@ -106,7 +162,7 @@ BeamResult<typename Scheme::State> BeamSearch(Scheme& scheme, typename Scheme::S
     std::vector<State> next;
     next.reserve(keep);
     for (size_t n = 0; n < keep; ++n) {
-      const Entry& e = entries[order[n]];
+      Entry& e = entries[order[n]];
       next.push_back(scheme.Make(beam[e.parent], e.child));
     }
     beam = std::move(next);

@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "planner/beam_search.h"
+#include "planner/lookahead_planner.h"
 #include "planner/metrics.h"
 #include "planner/pallet_state.h"
 
@@ -123,6 +124,9 @@ BeamSearchParams SanitizeParams(BeamSearchParams p) {
   p.min_base_support_fraction = std::clamp(p.min_base_support_fraction, 0.0, 1.0);
   if (!(p.support_divisor > 0)) p.support_divisor = 2.5;
   p.threads = std::clamp(p.threads, 0, 64);
+  if (!(p.w_global_score >= 0)) p.w_global_score = 0;
+  p.search_effort_k = std::clamp<int64_t>(p.search_effort_k, 0, 1'000'000'000);
+  p.max_beam_width = std::clamp(p.max_beam_width, 1, 1024);
   return p;
 }
 
@@ -136,10 +140,21 @@ std::vector<int> SweepKs(const BeamSearchParams& p) {
   return ks;
 }
 
+const char* AlgorithmName(Algorithm a) {
+  switch (a) {
+    case Algorithm::kLookahead: return "LOOKAHEAD";
+    case Algorithm::kSchuster: return "SCHUSTER";
+  }
+  return "LOOKAHEAD";
+}
+
 Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToken stop,
                 const ProgressFn& progress) {
+  const BeamSearchParams params = SanitizeParams(raw_params);
+  if (params.algorithm == Algorithm::kLookahead)
+    return lookahead::PlanLookahead(order, params, stop, progress);
   const auto start = std::chrono::steady_clock::now();
-  const Problem problem(order, SanitizeParams(raw_params));
+  const Problem problem(order, params);
   const std::vector<int> ks = SweepKs(problem.params);
   int threads = problem.params.threads > 0 ? problem.params.threads
                                            : static_cast<int>(std::thread::hardware_concurrency());

@@ -1,26 +1,44 @@
-// The pallet planner: nested beam search of Schuster et al., "Stable Stacking
-// for the Distributor's Pallet Packing Problem" (IROS 2010), §III.
+// The pallet planner: one entry point, PlanPallet, and two algorithms.
 //
-// A global beam search over stack states (k_global), each state expanded by a
-// local search over drop maps (each case type and orientation proposes its
-// k_local best drops; the k_local best of them by LocalScore are the state's
-// children); the k sweep runs k = k_local = k_global = 1, 5, 10, ... up to
-// k_max and keeps the best plan by GlobalScore.
+// LOOKAHEAD (the default, planner/lookahead_planner.h, docs/PLANNER.md): a
+// beam search over stacks built from above, whose moves put down blocks of
+// identical cases (n_x x n_y x n_z, or a layer pattern of one case type) on
+// the lowest face of the top surface, and whose states are judged by
+// completing each one greedily to the end (Araya & Riff's beam search with
+// greedy evaluation); support is judged by statics.
+//
+// SCHUSTER: the nested beam search of Schuster et al., "Stable Stacking for
+// the Distributor's Pallet Packing Problem" (IROS 2010), §III, as the paper
+// describes it, for reproduction: a global beam search over stack states
+// (k_global), each state expanded by a local search over drop maps (each
+// case type and orientation proposes its k_local best drops; the k_local
+// best of them by LocalScore are the state's children); the k sweep runs
+// k = k_local = k_global = 1, 5, 10, ... up to k_max and keeps the best plan
+// by GlobalScore.
 //
 // Deterministic: the result depends only on the order and the params, never
 // on the thread count or timing, unless a stop (deadline / cancel) cuts the
-// sweep short; then the best plan found so far is returned with
+// search short; then the best plan found so far is returned with
 // Plan::stopped set.
 #pragma once
 
+#include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "planner/order.h"
 #include "planner/plan.h"
+#include "planner/statics.h"
 #include "planner/stop_token.h"
 
 namespace palletplan {
+
+enum class Algorithm {
+  kLookahead = 0,  // the default: look-ahead block beam search
+  kSchuster = 1,   // Schuster et al. 2010, for reproduction
+};
+const char* AlgorithmName(Algorithm a);  // "LOOKAHEAD", "SCHUSTER"
 
 // What the stack density of the global score (eq. 1) is measured against.
 enum class DensityBounds {
@@ -59,6 +77,33 @@ enum class SweepChoice {
 };
 
 struct BeamSearchParams {
+  Algorithm algorithm = Algorithm::kLookahead;
+  // How a case is judged to stand on what is under it (planner/statics.h);
+  // unset = the algorithm's own: kStatics for LOOKAHEAD, kOppositeEdges for
+  // SCHUSTER (the paper's two opposite edges, and the quadrant rule).
+  std::optional<SupportRule> support_rule;
+
+  // ---- LOOKAHEAD ----
+  // The weight of eq. (1) (stack density + avg box support / support_divisor)
+  // in the value of a completed stack, beside the share of the pallet's load
+  // space it fills: value = volume / (L x W x H) + w_global_score * eq. (1).
+  double w_global_score = 0.02;
+  // Deterministic budget of the search: cases put down by the greedy
+  // completions, in thousands. The beam widens (1, 2, 4, ...) until the
+  // next width would exceed it; a time limit (the stop token) may end it
+  // sooner. 0 = one greedy completion only.
+  int64_t search_effort_k = 2000;
+  // The widest beam tried.
+  int max_beam_width = 32;
+  // Moves may put down blocks of several identical cases (false: one case
+  // per move), and layer patterns of one case type in both turns.
+  bool blocks = true;
+  bool layer_patterns = true;
+  // When set, every plan has a loading order for this robot model, built as
+  // the search adds cases (LOOKAHEAD; SCHUSTER takes drop_filter instead).
+  std::optional<RobotModel> loading_robot;
+
+  // ---- SCHUSTER ----
   // Grid of the pallet's top view, mm per cell (paper: 1 cm).
   int resolution_mm = 10;
   // Heights within this tolerance count as one level (paper: 1 cm): a
@@ -94,9 +139,12 @@ struct BeamSearchParams {
   // reported stack density is always the paper's, against its bounding box).
   DensityBounds density_bounds = DensityBounds::kStack;
 
-  // Statics margin: the base's support must reach at least this far past the
-  // centre of mass on each side, as a fraction of the box side (Bullet and
-  // reality are erratic at exactly 0.5 overhang). 0 = none.
+  // ---- Both ----
+  // Statics margin (Bullet and reality are erratic at exactly 0.5 overhang),
+  // as a fraction of the box: for kStatics the centre of mass must lie this
+  // fraction of the shorter side inside the support polygon; for the
+  // quadrant rule the support must reach this fraction of each side past the
+  // centre of mass. 0 = none.
   double com_margin_fraction = 0.05;
   // Minimum share of the base area that must rest on something (0..1).
   double min_base_support_fraction = 0.0;
@@ -107,7 +155,8 @@ struct BeamSearchParams {
 
   // Optional hard constraint on drops (§III-C allows application-specific
   // ones, e.g. robot-packability). Called with the boxes already placed (in
-  // placement order) and the candidate; false rejects the drop.
+  // placement order) and the candidate; false rejects the drop. LOOKAHEAD
+  // calls it for every case of a block, in the block's order.
   std::function<bool(const std::vector<Box>& placed, const Box& candidate)> drop_filter;
 };
 

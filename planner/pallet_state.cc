@@ -40,6 +40,9 @@ double DensityVolume(const Problem& problem, const Box& bounds) {
 }  // namespace
 
 Problem::Problem(const Order& o, const BeamSearchParams& p) : order(&o), params(p) {
+  support_rule = p.support_rule.value_or(p.algorithm == Algorithm::kSchuster
+                                             ? SupportRule::kOppositeEdges
+                                             : SupportRule::kStatics);
   const Pallet& pal = o.pallet;
   for (int t = 0; t < static_cast<int>(o.case_types.size()); ++t) {
     const CaseType& c = o.case_types[t];
@@ -98,50 +101,11 @@ void PalletState::FindSupports(const Box& fp, std::vector<Support>& out) const {
 template <typename Fn>
 bool PalletState::ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
                                        const std::vector<Support>& supports, Fn&& fn) const {
-  // Supporters always have lower indices than the boxes on them, so taking
-  // the highest pending index first sees every contribution to it.
-  std::map<int32_t, Load, std::greater<>> pending;
-  // Passes `g` applied to `upper` at (px, py) to the boxes under it: shares
-  // in proportion to contact area, each applied at its contact centroid
-  // moved by the offset of (px, py) from the area-weighted centroid of all
-  // contacts, kept inside its contact rectangle. On one support the load so
-  // presses exactly where it acts on the box above (its combined centre of
-  // mass), not at the middle of the contact.
-  auto spread = [&](double g, double px, double py, const Box& upper,
-                    const std::vector<Support>& under) {
-    int64_t total = 0;
-    double ax = 0, ay = 0;
-    for (const Support& s : under) {
-      const Box c = ContactRect(upper, s);
-      total += s.area_mm2;
-      ax += s.area_mm2 * (c.x + c.size_x / 2.0);
-      ay += s.area_mm2 * (c.y + c.size_y / 2.0);
-    }
-    const double dx = px - ax / total, dy = py - ay / total;
-    for (const Support& s : under) {
-      if (s.index == FeatureMaps::kDeck) continue;
-      const Box c = ContactRect(upper, s);
-      const double cx = std::clamp(c.x + c.size_x / 2.0 + dx, static_cast<double>(c.x),
-                                   static_cast<double>(c.max_x()));
-      const double cy = std::clamp(c.y + c.size_y / 2.0 + dy, static_cast<double>(c.y),
-                                   static_cast<double>(c.max_y()));
-      const double share = g * s.area_mm2 / total;
-      Load& l = pending[s.index];
-      l.g += share;
-      l.mx += share * cx;
-      l.my += share * cy;
-    }
-  };
-  spread(static_cast<double>(weight_g), footprint.x + footprint.size_x / 2.0,
-         footprint.y + footprint.size_y / 2.0, footprint, supports);
-  while (!pending.empty()) {
-    auto [k, load] = *pending.begin();
-    pending.erase(pending.begin());
-    if (!fn(k, load)) return false;
-    if (load.g <= 0) continue;
-    spread(load.g, load.mx / load.g, load.my / load.g, boxes_[k].box, boxes_[k].supports);
-  }
-  return true;
+  return WalkLoad(
+      static_cast<double>(weight_g), footprint, supports,
+      [&](int32_t k) -> const Box& { return boxes_[k].box; },
+      [&](int32_t k) -> const std::vector<Support>& { return boxes_[k].supports; },
+      [](int32_t) { return false; }, fn);
 }
 
 Box PalletState::ContactRect(const Box& upper, const Support& s) const {
@@ -151,19 +115,12 @@ Box PalletState::ContactRect(const Box& upper, const Support& s) const {
 bool PalletState::CentreOverSupport(const Problem& problem, const Box& box,
                                     const std::vector<Support>& supports, double cx,
                                     double cy) const {
-  const double mx = problem.params.com_margin_fraction * box.size_x;
-  const double my = problem.params.com_margin_fraction * box.size_y;
-  bool q[4] = {false, false, false, false};  // (-,-) (+,-) (-,+) (+,+)
-  for (const Support& s : supports) {
-    const Box c = ContactRect(box, s);
-    const bool lo_x = c.x <= cx - mx, hi_x = c.max_x() >= cx + mx;
-    const bool lo_y = c.y <= cy - my, hi_y = c.max_y() >= cy + my;
-    q[0] |= lo_x && lo_y;
-    q[1] |= hi_x && lo_y;
-    q[2] |= lo_x && hi_y;
-    q[3] |= hi_x && hi_y;
-  }
-  return q[0] && q[1] && q[2] && q[3];
+  thread_local std::vector<Box> contacts;
+  contacts.clear();
+  for (const Support& s : supports) contacts.push_back(ContactRect(box, s));
+  const SupportRule rule = problem.support_rule == SupportRule::kStatics ? SupportRule::kStatics
+                                                                         : SupportRule::kQuadrants;
+  return StandsOn(rule, box, contacts, {cx, cy}, problem.params.com_margin_fraction);
 }
 
 bool PalletState::Balanced(const Problem& problem, int32_t k, double cx, double cy) const {
@@ -294,7 +251,9 @@ void PalletState::EvaluateRegion(const Problem& problem, const Orientation& o, i
       }
       if (!load_ok) continue;
       if (contact < p.min_base_support_fraction * base_area) continue;
-      if (!((e_left && e_right) || (e_front && e_back))) continue;  // two opposite edges
+      if (problem.support_rule == SupportRule::kOppositeEdges &&
+          !((e_left && e_right) || (e_front && e_back)))
+        continue;  // two opposite edges
       if (!CentreOverSupport(problem, fp, s.supports, x + o.sx / 2.0, y + o.sy / 2.0)) continue;
 
       // A side at the pallet bounds touches over its whole face.

@@ -11,6 +11,7 @@
 #include "planner/feature_maps.h"
 #include "planner/order.h"
 #include "planner/pallet_planner.h"
+#include "planner/statics.h"
 
 namespace palletplan::internal {
 
@@ -30,14 +31,14 @@ struct Orientation {
 struct Problem {
   const Order* order = nullptr;
   BeamSearchParams params;
+  // params.support_rule, or the algorithm's own when unset.
+  SupportRule support_rule = SupportRule::kOppositeEdges;
   std::vector<Orientation> orientations;  // distinct extents per type
   explicit Problem(const Order& o, const BeamSearchParams& p);
 };
 
-struct Support {
-  int32_t index = FeatureMaps::kDeck;  // supporting box, or the deck
-  int64_t area_mm2 = 0;                // contact area with the base
-};
+using palletplan::Load;
+using palletplan::Support;  // Support::kDeck == FeatureMaps::kDeck
 
 // The five local criteria of §III-F, each normalised to [0, 1].
 struct LocalCriteria {
@@ -68,11 +69,6 @@ struct PlacedBox {
   // Weight carried from the boxes above (g) and its moment about the origin
   // (g·mm), where the uniform-distribution model applies it.
   double carried_g = 0, carried_mx = 0, carried_my = 0;
-};
-
-// A load increment: weight (g) and its moment about the origin (g·mm).
-struct Load {
-  double g = 0, mx = 0, my = 0;
 };
 
 // A valid position in a drop map, before the k_local best are chosen.
@@ -163,13 +159,9 @@ class PalletState {
   // The boxes under `footprint` whose top is at footprint.z, with contact
   // areas (or the deck at z = 0).
   void FindSupports(const Box& footprint, std::vector<Support>& out) const;
-  // Walks the load of `weight_g` at `footprint` put on `supports` down
-  // through the boxes below, calling fn(box index, Load) once per box,
-  // highest index first; stops early when fn returns false (and returns
-  // false). Each box passes what it receives to its supporters in proportion
-  // to contact area, applied at the contact centroids shifted so that the
-  // loads' resultant stays where the load acts on the box above (exact on a
-  // single support; each point kept inside its contact rectangle).
+  // WalkLoad (planner/statics.h) over the boxes placed: the load of
+  // `weight_g` at `footprint` put on `supports`, fn(box index, Load) once per
+  // box below, highest index first; false when fn stopped it.
   template <typename Fn>
   bool ForEachLoadIncrement(int64_t weight_g, const Box& footprint,
                             const std::vector<Support>& supports, Fn&& fn) const;
@@ -179,8 +171,9 @@ class PalletState {
   // the deck).
   Box ContactRect(const Box& upper, const Support& s) const;
   // Whether `box`, with its centre of mass at (cx, cy) (mm), stands on
-  // `supports` with the margin of the params: contact in all four quadrants
-  // around the centre, com_margin_fraction of the side away from it.
+  // `supports` under the params' support rule (the quadrant rule for
+  // kOppositeEdges, whose edge part EvaluateRegion checks on the drop), with
+  // com_margin_fraction as the margin.
   bool CentreOverSupport(const Problem& problem, const Box& box,
                          const std::vector<Support>& supports, double cx, double cy) const;
   // CentreOverSupport for placed box k (always true on the deck).

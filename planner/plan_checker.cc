@@ -8,49 +8,10 @@
 
 #include "absl/strings/str_cat.h"
 #include "planner/metrics.h"
+#include "planner/statics.h"
 
 namespace palletplan {
 namespace {
-
-struct Point {
-  double x, y;
-};
-
-double Cross(const Point& o, const Point& a, const Point& b) {
-  return (a.x - o.x) * (b.y - o.y) - (a.y - o.y) * (b.x - o.x);
-}
-
-// Convex hull, counter-clockwise (Andrew's monotone chain).
-std::vector<Point> ConvexHull(std::vector<Point> pts) {
-  std::sort(pts.begin(), pts.end(),
-            [](const Point& a, const Point& b) { return a.x != b.x ? a.x < b.x : a.y < b.y; });
-  if (pts.size() < 3) return pts;
-  std::vector<Point> hull(2 * pts.size());
-  size_t k = 0;
-  for (size_t i = 0; i < pts.size(); ++i) {
-    while (k >= 2 && Cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
-    hull[k++] = pts[i];
-  }
-  for (size_t i = pts.size() - 1, t = k + 1; i > 0; --i) {
-    while (k >= t && Cross(hull[k - 2], hull[k - 1], pts[i - 1]) <= 0) --k;
-    hull[k++] = pts[i - 1];
-  }
-  hull.resize(k - 1);
-  return hull;
-}
-
-// Signed distance of p inside the convex polygon (negative when outside).
-double DepthInside(const std::vector<Point>& hull, const Point& p) {
-  if (hull.size() < 3) return -1;
-  double depth = INFINITY;
-  for (size_t i = 0; i < hull.size(); ++i) {
-    const Point& a = hull[i];
-    const Point& b = hull[(i + 1) % hull.size()];
-    const double len = std::hypot(b.x - a.x, b.y - a.y);
-    depth = std::min(depth, Cross(a, b, p) / len);
-  }
-  return depth;
-}
 
 bool OrientationAllowed(const CaseType& c, const Box& b, int64_t tolerance) {
   auto near = [tolerance](int64_t a, int64_t b) { return std::llabs(a - b) <= tolerance; };
@@ -116,7 +77,7 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
   for (size_t i = 0; i < n; ++i) {
     const Box& b = pl[i].box;
     if (b.z == 0) continue;
-    std::vector<Point> corners;
+    std::vector<Box> contacts;
     for (size_t j = 0; j < n; ++j) {
       const Box& s = pl[j].box;
       const int64_t area = FootprintOverlap(b, s);
@@ -124,18 +85,16 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
       supporters[i].push_back({j, area});
       if (options.check_support && pl[j].seq >= pl[i].seq)
         errors.push_back(absl::StrCat(name(i), ": loaded before its support ", name(j)));
-      const double x0 = std::max(b.x, s.x), x1 = std::min(b.max_x(), s.max_x());
-      const double y0 = std::max(b.y, s.y), y1 = std::min(b.max_y(), s.max_y());
-      corners.insert(corners.end(), {{x0, y0}, {x1, y0}, {x0, y1}, {x1, y1}});
+      contacts.push_back(FootprintIntersection(b, s));
     }
     if (!options.check_support) continue;
     if (supporters[i].empty()) {
       errors.push_back(name(i) + ": not supported from below");
       continue;
     }
-    const Point com{b.x + b.size_x / 2.0, b.y + b.size_y / 2.0};
+    const Point2 com{b.x + b.size_x / 2.0, b.y + b.size_y / 2.0};
     const double margin = options.com_margin_fraction * std::min(b.size_x, b.size_y);
-    if (DepthInside(ConvexHull(corners), com) < margin - 1e-9)
+    if (DepthInside(SupportPolygon(contacts), com) < margin - 1e-9)
       errors.push_back(name(i) + ": centre of mass not over its support");
   }
 

@@ -14,7 +14,12 @@ namespace {
 // Plans and sequences with `beam` (the robot constraint applied).
 Plan PlanAndSequence(const Order& order, const PipelineOptions& options, BeamSearchParams beam,
                      StopToken stop, const ProgressFn& progress) {
-  if (options.robot_constraint) beam.drop_filter = sequence::RobotPackableFilter(options.robot);
+  if (options.robot_constraint) {
+    if (beam.algorithm == Algorithm::kSchuster)
+      beam.drop_filter = sequence::RobotPackableFilter(options.robot);
+    else
+      beam.loading_robot = options.robot;
+  }
   Plan plan = PlanPallet(order, beam, stop, progress);
   // The planner's seq is a gravity order; the sequencer turns it into an
   // order the robot model can build, or says why there is none.

@@ -53,8 +53,10 @@ struct PipelineOptions {
   ReplayFn replay_fn;  // empty = physics::Replay
   // The loading sequence is computed for this robot model (Pienkosz 2024).
   RobotModel robot = RobotModel::kOneSided;
-  // Robot-packability as a hard constraint on drops (Schuster §III-C): the
-  // plan is then always buildable by `robot`. Overrides beam.drop_filter.
+  // Robot-packability as a hard constraint (Schuster §III-C): the plan is
+  // then always buildable by `robot`. SCHUSTER: a drop filter (overrides
+  // beam.drop_filter); LOOKAHEAD: the loading order is built as it plans
+  // (beam.loading_robot).
   bool robot_constraint = false;
 };
 

@@ -8,88 +8,17 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "planner/robot_access.h"
 
 namespace palletplan::sequence {
 namespace {
 
-// Relation of two boxes a, b along one axis: +1 when a lies entirely on the
-// - side of b (arc a -> b in the comparability graph), -1 when b lies
-// entirely on the - side of a, 0 when their projections overlap.
-inline int AxisRelation(int64_t a0, int64_t a1, int64_t b0, int64_t b1) {
-  if (a1 <= b0) return 1;
-  if (b1 <= a0) return -1;
-  return 0;
-}
-
-struct Relation {
-  int x, y, z;
-};
-
-inline Relation Relate(const Box& a, const Box& b) {
-  return {AxisRelation(a.x, a.max_x(), b.x, b.max_x()), AxisRelation(a.y, a.max_y(), b.y, b.max_y()),
-          AxisRelation(a.z, a.max_z(), b.z, b.max_z())};
-}
-
-// One aggregated precedence graph of a robot model, described by how it is
-// made: orientation of the x and y comparability graphs (+1 = G, -1 = Ḡ), or
-// H_Y instead of both; G_Z always.
-struct GraphSpec {
-  ApproachSide approach;
-  int ox, oy;
-  bool hy;
-};
-
-std::vector<GraphSpec> Specs(RobotModel robot) {
-  switch (robot) {
-    case RobotModel::kOneSided:
-      return {{ApproachSide::kFrontRight, +1, +1, false}};
-    case RobotModel::kMultiSided:
-      // The order of §4: G_X+G_Y, G_X+Ḡ_Y, Ḡ_X+G_Y, Ḡ_X+Ḡ_Y (each + G_Z).
-      return {{ApproachSide::kFrontRight, +1, +1, false},
-              {ApproachSide::kBackRight, +1, -1, false},
-              {ApproachSide::kFrontLeft, -1, +1, false},
-              {ApproachSide::kBackLeft, -1, -1, false}};
-    case RobotModel::kTopFront:
-      return {{ApproachSide::kFront, 0, +1, true}};
-  }
-  return {{ApproachSide::kFrontRight, +1, +1, false}};
-}
-
-// The arc between a and b in the aggregated graph `g`, given their relation:
-// +1 = a -> b, -1 = b -> a, 0 = none (no graph has one, or they disagree).
-inline int Arc(const Relation& r, const GraphSpec& g) {
-  bool forward = false, backward = false;
-  auto add = [&](int d) {
-    forward |= d > 0;
-    backward |= d < 0;
-  };
-  if (g.hy) {
-    if (r.x == 0) add(r.y);  // H_Y: only boxes not joined in G_X
-  } else {
-    add(g.ox * r.x);
-    add(g.oy * r.y);
-  }
-  add(r.z);
-  return static_cast<int>(forward) - static_cast<int>(backward);
-}
-
-// The arcs of every graph of a model for each of the 27 relations of a pair
-// (a, b): bit g of forward[code] = arc a -> b in graph g, of backward[code]
-// = arc b -> a. code = 9 (x + 1) + 3 (y + 1) + (z + 1) of the Relation.
-struct ArcTable {
-  uint8_t forward[27] = {};
-  uint8_t backward[27] = {};
-  explicit ArcTable(const std::vector<GraphSpec>& specs) {
-    for (int c = 0; c < 27; ++c) {
-      const Relation r{c / 9 - 1, c / 3 % 3 - 1, c % 3 - 1};
-      for (size_t g = 0; g < specs.size(); ++g) {
-        const int a = Arc(r, specs[g]);
-        if (a > 0) forward[c] |= static_cast<uint8_t>(1u << g);
-        if (a < 0) backward[c] |= static_cast<uint8_t>(1u << g);
-      }
-    }
-  }
-};
+using robot::Arc;
+using robot::ArcTable;
+using robot::GraphSpec;
+using robot::Relate;
+using robot::Relation;
+using robot::Specs;
 
 // Box coordinates as parallel arrays, so the pair loops stream through memory.
 struct Coords {

@@ -36,12 +36,19 @@ TEST(WindowMax, MatchesNaiveMaximum) {
   }
 }
 
-TEST(FeatureMaps, IncrementalEqualsRecomputedAfterEveryDrop) {
+class EachSupportRule : public ::testing::TestWithParam<SupportRule> {};
+INSTANTIATE_TEST_SUITE_P(Rules, EachSupportRule,
+                         ::testing::Values(SupportRule::kOppositeEdges, SupportRule::kQuadrants,
+                                           SupportRule::kStatics),
+                         [](const auto& info) { return std::string(SupportRuleName(info.param)); });
+
+TEST_P(EachSupportRule, IncrementalEqualsRecomputedAfterEveryDrop) {
   for (uint64_t seed : {1, 2, 3, 4, 5}) {
     const Order order = testing::RandomOrder(seed);
     for (int res : {10, 7}) {  // 7 mm: boxes cover partial cells
-      BeamSearchParams params;
+      BeamSearchParams params = testing::Schuster();
       params.resolution_mm = res;
+      params.support_rule = GetParam();
       internal::Problem problem(order, params);
       internal::PalletState state(problem);
       internal::Scratch scratch;
@@ -56,7 +63,10 @@ TEST(FeatureMaps, IncrementalEqualsRecomputedAfterEveryDrop) {
         const FeatureMaps brute = FeatureMaps::Recompute(
             order.pallet.length_mm, order.pallet.width_mm, res, boxes);
         ASSERT_TRUE(brute == state.maps()) << "seed " << seed << " res " << res << " step " << step;
-        // The drop maps, updated around each drop, equal maps evaluated afresh.
+        // The drop maps, updated around each drop, equal maps evaluated
+        // afresh, but for drops that only the capacities of boxes further
+        // away have made invalid since: LoadFits re-checks those, and
+        // refuses them.
         for (int o = 0; o < static_cast<int>(problem.orientations.size()); ++o) {
           std::vector<internal::Candidate> inc, fresh = state.FreshDropMap(problem, o);
           state.ReadDropMap(problem, o, inc);
@@ -64,8 +74,17 @@ TEST(FeatureMaps, IncrementalEqualsRecomputedAfterEveryDrop) {
           auto less = [&](const auto& a, const auto& b) { return key(a) < key(b); };
           std::sort(inc.begin(), inc.end(), less);
           std::sort(fresh.begin(), fresh.end(), less);
-          ASSERT_EQ(inc.size(), fresh.size()) << "seed " << seed << " step " << step << " o " << o;
-          for (size_t c = 0; c < inc.size(); ++c) ASSERT_EQ(key(inc[c]), key(fresh[c]));
+          std::vector<internal::Candidate> stale;
+          std::set_difference(inc.begin(), inc.end(), fresh.begin(), fresh.end(),
+                              std::back_inserter(stale), less);
+          ASSERT_TRUE(std::includes(inc.begin(), inc.end(), fresh.begin(), fresh.end(), less))
+              << "seed " << seed << " step " << step << " o " << o;
+          const internal::Orientation& ori = problem.orientations[o];
+          for (const internal::Candidate& c : stale) {
+            std::optional<internal::Drop> d = state.DropAt(problem, o, c.i * res, c.j * res, scratch);
+            EXPECT_FALSE(d.has_value()) << "seed " << seed << " step " << step << " o " << o
+                                        << " at " << c.i << "," << c.j << " (" << ori.sx << ")";
+          }
         }
       }
     }

@@ -24,7 +24,7 @@ class LocalSearch : public ::testing::Test {
     m.Add("A", 500, 400, 200, 2, 2.0, 10).Add("B", 500, 400, 200, 2, 2.0, 1);
     m.Add("C", 400, 400, 100, 2, 4.0).Add("T", 300, 400, 100, 2, 1.0);
     order_ = m.Build();
-    problem_ = std::make_unique<Problem>(order_, BeamSearchParams{});
+    problem_ = std::make_unique<Problem>(order_, testing::Schuster());
     state_ = std::make_unique<PalletState>(*problem_);
   }
   int Ori(int type) const {  // the unturned orientation of a type
@@ -63,7 +63,7 @@ TEST_F(LocalSearch, GlobalScoreDensityBounds) {
   Put(0, 0);  // A, 500 x 400 x 200 in the corner of the 1000 x 400 pallet
   // Eq. (1): density + avg box support / 2.5; the deck is one support.
   EXPECT_DOUBLE_EQ(state_->GlobalScore(*problem_), 1.0 + 1.0 / 2.5);
-  BeamSearchParams p;
+  BeamSearchParams p = testing::Schuster();
   p.density_bounds = DensityBounds::kPallet;
   const Problem pallet(order_, p);
   // Against 1000 x 400 x 200 (the pallet's footprint, the stack's height).
@@ -117,7 +117,7 @@ class SupportRules : public ::testing::Test {
     testing::OrderMaker m(700, 700, 1000);
     m.Add("U", under_l, under_w, 100, 1).Add("D", top_l, top_w, 100, 1);
     order_ = m.Build();
-    problem_ = std::make_unique<Problem>(order_, BeamSearchParams{});
+    problem_ = std::make_unique<Problem>(order_, testing::Schuster());
     PalletState state(*problem_);
     std::optional<Drop> u = state.DropAt(*problem_, 0, 0, 0, s_);
     if (!u) return std::nullopt;
@@ -147,7 +147,7 @@ TEST_F(SupportRules, ALoadOnTopMustNotTipTheBoxBelow) {
   testing::OrderMaker m(700, 700, 1000);
   m.Add("U", 300, 700, 100, 1).Add("D", 400, 700, 100, 1).Add("W", 100, 700, 100, 1, 5.0);
   const Order order = m.Build();
-  Problem problem(order, BeamSearchParams{});
+  Problem problem(order, testing::Schuster());
   PalletState state(problem);
   internal::Scratch s;
   state.Apply(problem, *state.DropAt(problem, 0, 0, 0, s));
@@ -178,7 +178,7 @@ TEST_F(SupportRules, ALoadPressesWhereItActsNotAtTheContactMiddle) {
   m.Add("P", 300, 700, 100, 1, 10.0).Add("U", 400, 700, 100, 1, 1.0);
   m.Add("D", 400, 700, 100, 1, 1.0).Add("W", 100, 700, 100, 2, 1.0);
   const Order order = m.Build();
-  Problem problem(order, BeamSearchParams{});
+  Problem problem(order, testing::Schuster());
   PalletState state(problem);
   internal::Scratch s;
   auto ori = [&](int type) {

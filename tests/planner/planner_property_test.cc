@@ -1,6 +1,6 @@
-// PlanPallet on random orders (fixed seeds): every plan passes the
-// independent checker; results repeat whatever the thread count; a stop
-// request is honoured quickly with the best plan so far.
+// PlanPallet on random orders (fixed seeds), with each algorithm: every plan
+// passes the independent checker; results repeat whatever the thread count;
+// a stop request is honoured quickly with the best plan so far.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -14,17 +14,27 @@
 namespace palletplan {
 namespace {
 
-BeamSearchParams Small() {
+// Small searches: k_max 5 for SCHUSTER, a small budget for LOOKAHEAD.
+BeamSearchParams Small(Algorithm a = Algorithm::kSchuster) {
   BeamSearchParams p;
+  p.algorithm = a;
   p.k_max = 5;
+  p.search_effort_k = 20;
   return p;
 }
 
-class RandomOrders : public ::testing::TestWithParam<uint64_t> {};
+const Algorithm kAlgorithms[] = {Algorithm::kLookahead, Algorithm::kSchuster};
+
+std::string AlgorithmLabel(const ::testing::TestParamInfo<Algorithm>& info) {
+  return AlgorithmName(info.param);
+}
+
+class RandomOrders : public ::testing::TestWithParam<std::tuple<uint64_t, Algorithm>> {};
 
 TEST_P(RandomOrders, PlanPassesTheIndependentChecker) {
-  const Order order = testing::RandomOrder(GetParam());
-  const Plan plan = PlanPallet(order, Small());
+  const auto [seed, algorithm] = GetParam();
+  const Order order = testing::RandomOrder(seed);
+  const Plan plan = PlanPallet(order, Small(algorithm));
   EXPECT_EQ(plan.stopped, StopReason::kNone);
   EXPECT_GT(plan.metrics.boxes_stacked, 0);
   CheckOptions strict;
@@ -40,11 +50,21 @@ TEST_P(RandomOrders, PlanPassesTheIndependentChecker) {
   for (const Unplaced& u : plan.unplaced) EXPECT_FALSE(u.reason.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Seeds, RandomOrders, ::testing::Range<uint64_t>(1, 13));
+INSTANTIATE_TEST_SUITE_P(Seeds, RandomOrders,
+                         ::testing::Combine(::testing::Range<uint64_t>(1, 13),
+                                            ::testing::ValuesIn(kAlgorithms)),
+                         [](const auto& info) {
+                           return std::to_string(std::get<0>(info.param)) + "_" +
+                                  AlgorithmName(std::get<1>(info.param));
+                         });
 
-TEST(PlanPallet, SameResultWhateverTheThreadCount) {
+class EachAlgorithm : public ::testing::TestWithParam<Algorithm> {};
+INSTANTIATE_TEST_SUITE_P(Algorithms, EachAlgorithm, ::testing::ValuesIn(kAlgorithms),
+                         AlgorithmLabel);
+
+TEST_P(EachAlgorithm, SameResultWhateverTheThreadCount) {
   const Order order = testing::RandomOrder(42);
-  BeamSearchParams one = Small(), two = Small();
+  BeamSearchParams one = Small(GetParam()), two = Small(GetParam());
   one.threads = 1;
   two.threads = 2;
   const Plan a = PlanPallet(order, one), b = PlanPallet(order, two);
@@ -56,7 +76,7 @@ TEST(PlanPallet, SameResultWhateverTheThreadCount) {
   EXPECT_EQ(a.best_k, b.best_k);
 }
 
-TEST(PlanPallet, EverythingFitsOnAnEasyOrder) {
+TEST_P(EachAlgorithm, EverythingFitsOnAnEasyOrder) {
   // Eight 600 x 400 x 300 cases on a Euro pallet: two layers' worth. (With
   // LocalCandidates::kPerMap they come out as six: the global score's density
   // against the stack's bounding box prefers a turned third case that blocks
@@ -64,7 +84,7 @@ TEST(PlanPallet, EverythingFitsOnAnEasyOrder) {
   testing::OrderMaker m(1200, 800, 1500);
   m.Add("A", 600, 400, 300, 8, 10);
   const Order order = m.Build();
-  const Plan plan = PlanPallet(order, Small());
+  const Plan plan = PlanPallet(order, Small(GetParam()));
   EXPECT_EQ(plan.metrics.boxes_stacked, 8);
   EXPECT_TRUE(plan.unplaced.empty());
   EXPECT_TRUE(CheckPlan(order, plan).empty());
@@ -79,7 +99,7 @@ TEST(PlanPallet, TheLargestCasesGoDownFirst) {
   testing::OrderMaker m(800, 800, 500);
   m.Add("S", 100, 100, 100, 64, 1).Add("L", 400, 400, 400, 4, 10);
   const Order order = m.Build();
-  BeamSearchParams p;
+  BeamSearchParams p = Small();
   p.k_fixed = 1;  // greedy: the children's order alone decides
   const Plan plan = PlanPallet(order, p);
   EXPECT_TRUE(CheckPlan(order, plan).empty());
@@ -138,11 +158,11 @@ TEST(PlanPallet, SweepChoiceVolumeKeepsTheFullestRun) {
   EXPECT_EQ(PlanPallet(order, one).placements.size(), by_volume.placements.size());
 }
 
-TEST(PlanPallet, UnplacedBoxesHaveAReason) {
+TEST_P(EachAlgorithm, UnplacedBoxesHaveAReason) {
   testing::OrderMaker m(1200, 800, 500, 30);
   m.Add("A", 600, 400, 300, 8, 10);  // 80 kg ordered, 30 kg allowed
   const Order order = m.Build();
-  const Plan plan = PlanPallet(order, Small());
+  const Plan plan = PlanPallet(order, Small(GetParam()));
   EXPECT_EQ(plan.metrics.boxes_stacked, 3);
   ASSERT_EQ(plan.unplaced.size(), 1u);
   EXPECT_EQ(plan.unplaced[0].quantity, 5);
@@ -150,13 +170,15 @@ TEST(PlanPallet, UnplacedBoxesHaveAReason) {
   EXPECT_TRUE(CheckPlan(order, plan).empty());
 }
 
-TEST(PlanPallet, StopsWithin100msWithTheBestSoFar) {
-  // A large order: the full sweep takes far longer than the deadline.
+TEST_P(EachAlgorithm, StopsWithin100msWithTheBestSoFar) {
+  // A large order: the full search takes far longer than the deadline.
   testing::OrderMaker m(1200, 800, 1500);
   for (int t = 0; t < 8; ++t) m.Add(std::string(1, 'A' + t), 110 + 30 * t, 90 + 20 * t, 100 + 10 * t, 60);
   const Order order = m.Build();
   BeamSearchParams p;
+  p.algorithm = GetParam();
   p.k_max = 25;
+  p.search_effort_k = 1'000'000;
   StopSource source;
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -17,7 +17,8 @@ namespace {
 
 struct Baseline {
   std::string file;
-  int k_max;
+  Algorithm algorithm;
+  int budget;  // SCHUSTER: k_max; LOOKAHEAD: search_effort_k
   double min_density, min_support;
   int64_t min_stacked;
   double min_utilisation;
@@ -35,7 +36,9 @@ std::vector<Baseline> ReadBaseline() {
     std::string field;
     std::getline(ss, b.file, ',');
     std::getline(ss, field, ',');
-    b.k_max = std::stoi(field);
+    b.algorithm = field == "SCHUSTER" ? Algorithm::kSchuster : Algorithm::kLookahead;
+    std::getline(ss, field, ',');
+    b.budget = std::stoi(field);
     std::getline(ss, field, ',');
     b.min_density = std::stod(field);
     std::getline(ss, field, ',');
@@ -51,12 +54,14 @@ std::vector<Baseline> ReadBaseline() {
 
 TEST(Quality, NotBelowTheCommittedBaseline) {
   const std::vector<Baseline> rows = ReadBaseline();
-  ASSERT_GE(rows.size(), 5u);
+  ASSERT_GE(rows.size(), 10u);
   for (const Baseline& b : rows) {
-    SCOPED_TRACE(b.file);
+    SCOPED_TRACE(b.file + " " + AlgorithmName(b.algorithm));
     const Order order = testing::DataOrder("orders/" + b.file);
     BeamSearchParams p;
-    p.k_max = b.k_max;
+    p.algorithm = b.algorithm;
+    p.k_max = b.budget;
+    p.search_effort_k = b.budget;
     const Plan plan = PlanPallet(order, p);
     EXPECT_GE(plan.metrics.stack_density, b.min_density);
     EXPECT_GE(plan.metrics.avg_box_support, b.min_support);
@@ -64,8 +69,8 @@ TEST(Quality, NotBelowTheCommittedBaseline) {
     const double utilisation = Utilisation(plan);
     EXPECT_GE(utilisation, b.min_utilisation);
     for (const std::string& e : CheckPlan(order, plan)) ADD_FAILURE() << e;
-    std::printf("quality %s k_max=%d stacked=%ld density=%.4f support=%.3f utilisation=%.4f\n",
-                b.file.c_str(), b.k_max, plan.metrics.boxes_stacked, plan.metrics.stack_density,
+    std::printf("quality %s %s budget=%d stacked=%ld density=%.4f support=%.3f utilisation=%.4f\n",
+                b.file.c_str(), AlgorithmName(b.algorithm), b.budget, plan.metrics.boxes_stacked, plan.metrics.stack_density,
                 plan.metrics.avg_box_support, utilisation);
   }
 }

@@ -65,4 +65,10 @@ Order DataOrder(const std::string& relative_path) {
   return MustBuild(*raw);
 }
 
+BeamSearchParams Schuster() {
+  BeamSearchParams p;
+  p.algorithm = Algorithm::kSchuster;
+  return p;
+}
+
 }  // namespace palletplan::testing

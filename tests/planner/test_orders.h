@@ -6,6 +6,7 @@
 #include <string>
 
 #include "planner/order.h"
+#include "planner/pallet_planner.h"
 
 namespace palletplan::testing {
 
@@ -24,6 +25,9 @@ struct OrderMaker {
 // Random order in the spirit of Set-S1: 2..6 types, sides 100..500 mm,
 // quantities 2..12, weights and load limits, Euro pallet 1200 x 800 x 1500.
 Order RandomOrder(uint64_t seed);
+
+// Default params with algorithm SCHUSTER (tests of its internals).
+BeamSearchParams Schuster();
 
 // An order file of tests/data (path relative to it).
 Order DataOrder(const std::string& relative_path);

@@ -1,0 +1,603 @@
+#include "planner/lookahead_state.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
+#include <unordered_map>
+
+namespace palletplan::lookahead {
+namespace {
+
+constexpr double kNoLimit = std::numeric_limits<double>::infinity();
+// Five-block partitions tried per layer pattern (BestLayerPattern): the
+// guillotine cuts find the same counts on every face measured, at a
+// fraction of the time (docs/PLANNER.md).
+constexpr int64_t kPatternWork = 10'000;
+
+uint64_t SplitMix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+// Key of one placed case; a state's key is the XOR over its cases, so the
+// same stack reached in another order has the same key.
+uint64_t CaseKey(int type, const Box& b) {
+  uint64_t h = SplitMix(static_cast<uint64_t>(type));
+  for (int64_t v : {b.x, b.y, b.z, b.size_x, b.size_y}) h = SplitMix(h ^ static_cast<uint64_t>(v));
+  return h;
+}
+
+// The free space above the lowest face, seen from one of its corners: a
+// rectangle [0, bu) x [0, bv) in the corner's frame (u, v grow away from the
+// corner) is free at the face's height when no higher face meets it.
+struct Staircase {
+  int64_t ax = 0, ay = 0;  // the corner
+  int dx = 1, dy = 1;      // directions of u and v in the plan frame
+  int64_t U = 0, V = 0;    // extents to the edges of the deck
+  // Obstacles as (pu, min pv over obstacles with this pu or less), by pu:
+  // [0, bu) x [0, bv) meets an obstacle iff bu > pu and bv > pv.
+  std::vector<std::pair<int64_t, int64_t>> steps;
+
+  Staircase(const TopSurface& s, int64_t ax_, int64_t ay_, int dx_, int dy_, int64_t z)
+      : ax(ax_), ay(ay_), dx(dx_), dy(dy_) {
+    U = dx > 0 ? s.length() - ax : ax;
+    V = dy > 0 ? s.width() - ay : ay;
+    for (const TopSurface::Face& f : s.faces()) {
+      if (f.z <= z) continue;
+      const int64_t u0 = dx > 0 ? f.x0 - ax : ax - f.x1, u1 = dx > 0 ? f.x1 - ax : ax - f.x0;
+      const int64_t v0 = dy > 0 ? f.y0 - ay : ay - f.y1, v1 = dy > 0 ? f.y1 - ay : ay - f.y0;
+      if (u1 <= 0 || v1 <= 0) continue;
+      steps.push_back({std::max<int64_t>(0, u0), std::max<int64_t>(0, v0)});
+    }
+    std::sort(steps.begin(), steps.end());
+    for (size_t k = 1; k < steps.size(); ++k)
+      steps[k].second = std::min(steps[k].second, steps[k - 1].second);
+  }
+  // The largest free bv for a given bu (0 when bu > U).
+  int64_t MaxV(int64_t bu) const {
+    if (bu > U) return 0;
+    auto it = std::lower_bound(steps.begin(), steps.end(), std::pair<int64_t, int64_t>{bu, INT64_MIN});
+    if (it == steps.begin()) return V;
+    return std::min(V, std::prev(it)->second);
+  }
+  // The maximal free rectangles (bu, bv), by growing bu (and shrinking bv).
+  std::vector<std::pair<int64_t, int64_t>> Maximal() const {
+    std::vector<std::pair<int64_t, int64_t>> out;
+    auto add = [&](int64_t bu, int64_t bv) {
+      bu = std::min(bu, U);
+      if (bu <= 0 || bv <= 0) return;
+      if (!out.empty() && out.back().second == bv) {
+        out.back().first = std::max(out.back().first, bu);
+      } else if (out.empty() || bu > out.back().first) {
+        out.push_back({bu, bv});
+      }
+    };
+    int64_t v = V;
+    for (size_t k = 0; k < steps.size();) {
+      const int64_t pu = steps[k].first;
+      add(pu, v);
+      while (k < steps.size() && steps[k].first == pu) v = std::min(v, steps[k++].second);
+      if (v == 0) return out;
+    }
+    add(U, v);
+    return out;
+  }
+  // The footprint in the plan frame of a block bu x bv at this corner.
+  Box Place(int64_t bu, int64_t bv, int64_t z, int64_t bz) const {
+    return Box{dx > 0 ? ax : ax - bu, dy > 0 ? ay : ay - bv, z, bu, bv, bz};
+  }
+};
+
+// Whether the unit square beside (x, y) is a wall for a face at height z.
+bool Wall(const TopSurface& s, int64_t x, int64_t y, int64_t z) {
+  if (x < 0 || y < 0 || x >= s.length() || y >= s.width()) return true;
+  const int f = s.FaceAt(x, y);
+  return f < 0 || s.faces()[f].z > z;
+}
+
+bool Better(const Move& a, const Move& b) {
+  if (a.volume != b.volume) return a.volume > b.volume;
+  return a.walls > b.walls;
+}
+
+}  // namespace
+
+// ---- Context ----
+
+struct Context::Cache {
+  std::mutex mu;
+  std::map<std::tuple<int, int64_t, int64_t>, std::unique_ptr<PatternEntry>> patterns;
+};
+
+Context::Context(const Problem& problem)
+    : problem_(&problem), cache_(std::make_shared<Cache>()) {
+  const auto& os = problem.orientations;
+  by_volume_.resize(os.size());
+  for (size_t k = 0; k < os.size(); ++k) by_volume_[k] = static_cast<int>(k);
+  std::stable_sort(by_volume_.begin(), by_volume_.end(), [&](int a, int b) {
+    return os[a].sx * os[a].sy * os[a].sz > os[b].sx * os[b].sy * os[b].sz;
+  });
+  turned_.assign(os.size(), -1);
+  for (size_t a = 0; a < os.size(); ++a)
+    for (size_t b = 0; b < os.size(); ++b)
+      if (os[a].type == os[b].type && os[a].up == os[b].up && os[a].sx == os[b].sy &&
+          os[a].sy == os[b].sx && os[a].sz == os[b].sz)
+        turned_[a] = static_cast<int>(b);
+}
+
+const PatternEntry& Context::Pattern(int o, int64_t X, int64_t Y) const {
+  // A face holds what its largest sums i a + j b <= each side hold: one
+  // cache entry for all faces that normalise alike.
+  const Orientation& ori = problem_->orientations[o];
+  auto normal = [&](int64_t t) {
+    int64_t best = 0;
+    for (int64_t i = 0; i * ori.sx <= t; ++i)
+      best = std::max(best, i * ori.sx + ((t - i * ori.sx) / ori.sy) * ori.sy);
+    return best;
+  };
+  X = normal(X), Y = normal(Y);
+  std::lock_guard<std::mutex> lock(cache_->mu);
+  auto& slot = cache_->patterns[{o, X, Y}];
+  if (!slot) {
+    slot = std::make_unique<PatternEntry>();
+    slot->type = ori.type;
+    slot->orientation_a = o;
+    slot->orientation_b = turned_[o] >= 0 ? turned_[o] : o;
+    slot->face_x = X;
+    slot->face_y = Y;
+    slot->pattern = BestLayerPattern(X, Y, ori.sx, ori.sy, kPatternWork);
+  }
+  return *slot;
+}
+
+// ---- Moves ----
+
+void BlockCases(const Context& ctx, const Move& m, std::vector<BlockCase>& out) {
+  out.clear();
+  const auto& os = ctx.problem().orientations;
+  if (!m.pattern) {
+    const Orientation& o = os[m.orientation];
+    for (int k = 0; k < m.nz; ++k)
+      for (int j = 0; j < m.ny; ++j)
+        for (int i = 0; i < m.nx; ++i)
+          out.push_back({Box{m.x + i * o.sx, m.y + j * o.sy, m.z + k * o.sz, o.sx, o.sy, o.sz},
+                         m.orientation});
+    return;
+  }
+  const PatternEntry& p = *m.pattern;
+  const Orientation& oa = os[p.orientation_a];
+  for (int k = 0; k < m.nz; ++k) {
+    const bool turn = m.alternate && k % 2 == 1;
+    const size_t first = out.size();
+    for (const LayerPattern::Piece& piece : p.pattern.pieces) {
+      const int o = piece.turned ? p.orientation_b : p.orientation_a;
+      const int64_t sx = os[o].sx, sy = os[o].sy;
+      const int64_t px = turn ? m.size_x - piece.x - sx : piece.x;
+      const int64_t py = turn ? m.size_y - piece.y - sy : piece.y;
+      out.push_back({Box{m.x + px, m.y + py, m.z + k * oa.sz, sx, sy, oa.sz}, o});
+    }
+    // Each layer from the back left, so the robot's order within it is easy.
+    std::sort(out.begin() + first, out.end(), [](const BlockCase& a, const BlockCase& b) {
+      return a.box.y != b.box.y ? a.box.y < b.box.y : a.box.x < b.box.x;
+    });
+  }
+}
+
+// ---- State ----
+
+struct State::Pending {
+  std::vector<PlacedCase> cases;
+  std::vector<Support> supports;          // of the new cases; indices >= N are new cases
+  std::vector<std::pair<int32_t, Load>> loads;  // increments on cases already placed
+  std::vector<Box> group;
+  const std::vector<uint8_t>* internal = nullptr;
+  int position = -1;
+};
+
+State::State(const Context& ctx)
+    : surface_(ctx.problem().order->pallet.length_mm, ctx.problem().order->pallet.width_mm) {
+  const Problem& pb = ctx.problem();
+  for (const CaseType& c : pb.order->case_types) remaining_.push_back(c.quantity);
+  if (pb.params.loading_robot) order_.emplace(*pb.params.loading_robot);
+  done_ = pb.orientations.empty();
+}
+
+double State::Value(const Context& ctx) const {
+  const Problem& pb = ctx.problem();
+  const Pallet& pal = pb.order->pallet;
+  const double space = static_cast<double>(pal.length_mm) * pal.width_mm * pal.max_load_height_mm;
+  double v = volume_ / space;
+  if (!cases_.empty()) {
+    const double density = static_cast<double>(volume_) / static_cast<double>(bounds_.volume());
+    const double support = static_cast<double>(support_count_) / cases_.size();
+    v += pb.params.w_global_score * (pb.params.w_density * density +
+                                     support / pb.params.support_divisor);
+  }
+  return v;
+}
+
+void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out) const {
+  out.clear();
+  if (done_) return;
+  const Problem& pb = ctx.problem();
+  const Pallet& pal = pb.order->pallet;
+  const BeamSearchParams& params = pb.params;
+  const TopSurface::Face t = surface_.faces()[surface_.Lowest()];
+  const int64_t z = t.z, room = pal.max_load_height_mm - z;
+  std::vector<Staircase> corners;
+  for (auto [cx, cy, dx, dy] : {std::tuple{t.x0, t.y0, 1, 1}, {t.x1, t.y0, -1, 1},
+                                {t.x0, t.y1, 1, -1}, {t.x1, t.y1, -1, -1}})
+    corners.emplace_back(surface_, cx, cy, dx, dy, z);
+  std::vector<int> walls;
+  std::vector<std::vector<std::pair<int64_t, int64_t>>> maximal;
+  int64_t max_area = 0;
+  for (const Staircase& c : corners) {
+    walls.push_back(Wall(surface_, c.dx > 0 ? c.ax - 1 : c.ax, c.dy > 0 ? c.ay : c.ay - 1, z) +
+                    Wall(surface_, c.dx > 0 ? c.ax : c.ax - 1, c.dy > 0 ? c.ay - 1 : c.ay, z));
+    maximal.push_back(c.Maximal());
+    for (auto [u, v] : maximal.back()) max_area = std::max(max_area, u * v);
+  }
+  const double weight_left = pal.max_load_weight_g > 0
+                                 ? static_cast<double>(pal.max_load_weight_g - weight_)
+                                 : kNoLimit;
+  // The volume the limit-th best move so far has: orientations whose best
+  // block cannot reach it are skipped.
+  auto threshold = [&]() -> double {
+    if (limit <= 0 || static_cast<int>(out.size()) < limit) return -1;
+    std::nth_element(out.begin(), out.begin() + (limit - 1), out.end(), Better);
+    out.resize(limit);
+    return std::min_element(out.begin(), out.end(),
+                            [](const Move& a, const Move& b) { return a.volume < b.volume; })
+        ->volume;
+  };
+  double bar = -1;
+  for (int oi : ctx.by_volume()) {
+    const Orientation& o = pb.orientations[oi];
+    const CaseType& ct = pb.order->case_types[o.type];
+    if (o.sz > room) continue;
+    int64_t n = remaining_[o.type];
+    if (ct.weight_g > 0 && weight_left < kNoLimit)
+      n = std::min<int64_t>(n, static_cast<int64_t>(weight_left / ct.weight_g));
+    if (n <= 0) continue;
+    int64_t nz_max = params.blocks ? std::min<int64_t>(n, room / o.sz) : 1;
+    if (ct.max_load_on_top_g > 0 && ct.weight_g > 0)
+      nz_max = std::min<int64_t>(nz_max, 1 + ct.max_load_on_top_g / ct.weight_g);
+    const double case_volume = static_cast<double>(o.sx * o.sy * o.sz);
+    if (static_cast<int>(out.size()) >= 2 * std::max(limit, 1)) bar = threshold();
+    const int64_t most = params.blocks ? (max_area / (o.sx * o.sy)) * nz_max : 1;
+    if (bar >= 0 && std::min(n, most) * case_volume < bar) continue;
+    for (size_t c = 0; c < corners.size(); ++c) {
+      const Staircase& st = corners[c];
+      int64_t best_per_layer = 0;
+      for (int64_t nz : {nz_max, int64_t{1}}) {
+        const int64_t per_layer = params.blocks ? n / nz : 1;
+        // The grid with the most cases in one of the maximal rectangles.
+        int64_t bx = 0, by = 0;
+        for (auto [u, v] : maximal[c]) {
+          const int64_t nxm = u / o.sx, nym = v / o.sy;
+          if (nxm == 0 || nym == 0) continue;
+          if (nxm * nym <= per_layer) {
+            if (nxm * nym > bx * by) bx = nxm, by = nym;
+            continue;
+          }
+          for (int64_t nx = 1; nx <= nxm; ++nx) {
+            const int64_t ny = std::min(nym, per_layer / nx);
+            if (ny == 0) break;
+            if (nx * ny > bx * by) bx = nx, by = ny;
+          }
+        }
+        if (bx == 0) break;  // not even one case fits at this corner
+        if (nz == nz_max) best_per_layer = bx * by;
+        Move m;
+        m.orientation = oi;
+        m.nx = static_cast<int>(bx), m.ny = static_cast<int>(by), m.nz = static_cast<int>(nz);
+        const Box fp = st.Place(bx * o.sx, by * o.sy, z, nz * o.sz);
+        m.x = fp.x, m.y = fp.y, m.z = z;
+        m.size_x = fp.size_x, m.size_y = fp.size_y, m.size_z = fp.size_z;
+        m.cases = bx * by * nz;
+        m.volume = m.cases * case_volume;
+        m.walls = walls[c];
+        m.corner = static_cast<int>(c);
+        out.push_back(m);
+        if (nz_max == 1) break;
+      }
+      if (best_per_layer == 0) continue;
+      // A layer pattern of both turns, where it holds more per layer than
+      // the best grid.
+      if (!params.layer_patterns || !params.blocks || ctx.Turned(oi) < 0 || ctx.Turned(oi) == oi)
+        continue;
+      for (auto [X, Y] : maximal[c]) {
+        const int64_t grid = std::max((X / o.sx) * (Y / o.sy), (X / o.sy) * (Y / o.sx));
+        const int64_t beat = std::max(grid, best_per_layer);
+        if (n <= beat || LayerAreaBound(X, Y, o.sx, o.sy) <= beat) continue;
+        const PatternEntry& pe = ctx.Pattern(oi, X, Y);
+        const int64_t count = pe.pattern.count();
+        if (count <= beat || count > n) continue;
+        int64_t px = 0, py = 0;
+        for (const LayerPattern::Piece& piece : pe.pattern.pieces) {
+          const Orientation& po = pb.orientations[piece.turned ? pe.orientation_b : pe.orientation_a];
+          px = std::max(px, piece.x + po.sx);
+          py = std::max(py, piece.y + po.sy);
+        }
+        const int64_t nz = std::min<int64_t>(nz_max, n / count);
+        for (bool alternate : {true, false}) {
+          Move m;
+          m.orientation = oi;
+          m.pattern = &pe;
+          m.alternate = alternate;
+          m.nz = static_cast<int>(nz);
+          const Box fp = st.Place(px, py, z, nz * o.sz);
+          m.x = fp.x, m.y = fp.y, m.z = z;
+          m.size_x = px, m.size_y = py, m.size_z = fp.size_z;
+          m.cases = count * nz;
+          m.volume = m.cases * case_volume;
+          m.walls = walls[c] + (alternate ? 1 : 0);  // interlock first among equals
+          m.corner = static_cast<int>(c);
+          out.push_back(m);
+          if (nz == 1) break;
+        }
+      }
+    }
+  }
+  // Best first; equal moves at different corners are duplicates.
+  std::stable_sort(out.begin(), out.end(), Better);
+  std::vector<Move> unique;
+  for (const Move& m : out) {
+    const bool dup = std::any_of(unique.begin(), unique.end(), [&](const Move& u) {
+      return u.orientation == m.orientation && u.pattern == m.pattern &&
+             u.alternate == m.alternate && u.nx == m.nx && u.ny == m.ny && u.nz == m.nz &&
+             u.x == m.x && u.y == m.y;
+    });
+    if (!dup) unique.push_back(m);
+    if (limit > 0 && static_cast<int>(unique.size()) >= limit) break;
+  }
+  out = std::move(unique);
+}
+
+bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
+                  int64_t& effort) const {
+  const Problem& pb = ctx.problem();
+  const BeamSearchParams& params = pb.params;
+  const SupportRule rule = pb.support_rule;
+  const SupportRule below_rule =
+      rule == SupportRule::kStatics ? SupportRule::kStatics : SupportRule::kQuadrants;
+  const int32_t n = static_cast<int32_t>(cases_.size());
+  thread_local std::vector<Load> acc;
+  thread_local std::vector<int32_t> touched;
+  thread_local std::vector<TopSurface::Contact> contacts;
+  thread_local std::vector<Box> rects;
+  if (acc.size() < cases_.size()) acc.resize(cases_.size());
+  touched.clear();
+  p.cases.clear();
+  p.supports.clear();
+  p.loads.clear();
+
+  auto box_of = [&](int32_t k) -> const Box& { return k < n ? cases_[k].box : p.cases[k - n].box; };
+  auto supports_of = [&](int32_t k) -> std::span<const Support> {
+    if (k < n) return SupportsOf(k);
+    const PlacedCase& c = p.cases[k - n];
+    return {p.supports.data() + c.support_begin, c.support_count};
+  };
+  auto opaque = [&](int32_t k) { return k < n ? cases_[k].opaque : p.cases[k - n].opaque; };
+  auto contact_rects = [&](const Box& b, std::span<const Support> sup) {
+    rects.clear();
+    for (const Support& s : sup)
+      rects.push_back(s.index == Support::kDeck ? b : FootprintIntersection(b, box_of(s.index)));
+  };
+  // Takes `load` onto case k, or says it cannot.
+  auto take = [&](int32_t k, const Load& load) {
+    PlacedCase* pc = k >= n ? &p.cases[k - n] : nullptr;
+    const PlacedCase& c = pc ? *pc : cases_[k];
+    if (c.opaque) return true;
+    Load extra = pc ? Load{} : acc[k];
+    if (extra.g + load.g > c.capacity_g + 1e-6) return false;
+    if (!c.full) {
+      const double own = static_cast<double>(c.weight_g);
+      const double m = own + c.carried.g + extra.g + load.g;
+      const Point2 com{(own * (c.box.x + c.box.size_x / 2.0) + c.carried.mx + extra.mx + load.mx) / m,
+                       (own * (c.box.y + c.box.size_y / 2.0) + c.carried.my + extra.my + load.my) / m};
+      contact_rects(c.box, supports_of(k));
+      if (!StandsOn(below_rule, c.box, rects, com, params.com_margin_fraction)) return false;
+    }
+    if (pc) {
+      pc->carried.g += load.g, pc->carried.mx += load.mx, pc->carried.my += load.my;
+      pc->capacity_g -= load.g;
+    } else {
+      if (acc[k].g == 0 && acc[k].mx == 0 && acc[k].my == 0) touched.push_back(k);
+      acc[k].g += load.g, acc[k].mx += load.mx, acc[k].my += load.my;
+    }
+    return true;
+  };
+  auto clear = [&] {
+    for (int32_t k : touched) acc[k] = Load{};
+  };
+
+  const int64_t base_z = block.front().box.z;
+  for (const BlockCase& bc : block) {
+    ++effort;
+    const Box& b = bc.box;
+    const Orientation& o = pb.orientations[bc.orientation];
+    const CaseType& ct = pb.order->case_types[o.type];
+    PlacedCase pc;
+    pc.box = b;
+    pc.orientation = bc.orientation;
+    pc.weight_g = ct.weight_g;
+    pc.capacity_g = ct.max_load_on_top_g > 0 ? static_cast<double>(ct.max_load_on_top_g) : kNoLimit;
+    pc.support_begin = static_cast<uint32_t>(p.supports.size());
+    int64_t area = 0;
+    bool supporters_opaque = true;
+    if (b.z == base_z) {
+      // On the surface: the faces at its base height under it.
+      surface_.ContactsAt(b, b.z, contacts);
+      for (const TopSurface::Contact& c : contacts) {
+        p.supports.push_back({c.owner, c.rect.base_area()});
+        area += c.rect.base_area();
+        supporters_opaque &= c.owner == TopSurface::kDeck || cases_[c.owner].opaque;
+      }
+    } else {
+      // On cases of its own block, put down before it.
+      for (size_t k = 0; k < p.cases.size(); ++k) {
+        const Box& u = p.cases[k].box;
+        if (u.max_z() != b.z) continue;
+        const int64_t a = FootprintOverlap(b, u);
+        if (a == 0) continue;
+        p.supports.push_back({n + static_cast<int32_t>(k), a});
+        area += a;
+        supporters_opaque &= p.cases[k].opaque;
+      }
+    }
+    pc.support_count = static_cast<uint32_t>(p.supports.size() - pc.support_begin);
+    pc.full = area >= b.base_area();
+    pc.opaque = pc.full && ct.max_load_on_top_g == 0 && supporters_opaque;
+    std::span<const Support> sup{p.supports.data() + pc.support_begin, pc.support_count};
+    bool ok = pc.support_count > 0 && area >= params.min_base_support_fraction * b.base_area();
+    if (ok && !pc.full) {
+      contact_rects(b, sup);
+      ok = StandsOn(rule, b, rects, {b.x + b.size_x / 2.0, b.y + b.size_y / 2.0},
+                    params.com_margin_fraction);
+    }
+    if (ok && params.drop_filter) {
+      std::vector<Box> placed = boxes_;
+      for (const PlacedCase& q : p.cases) placed.push_back(q.box);
+      ok = params.drop_filter(placed, b);
+    }
+    if (ok) {
+      p.cases.push_back(pc);
+      const std::span<const Support> sup2{p.supports.data() + pc.support_begin, pc.support_count};
+      ok = WalkLoad(static_cast<double>(ct.weight_g), b, sup2, box_of, supports_of, opaque, take);
+    }
+    if (!ok) {
+      clear();
+      return false;
+    }
+  }
+  for (int32_t k : touched) p.loads.push_back({k, acc[k]});
+  clear();
+
+  if (order_) {
+    p.group.clear();
+    for (const PlacedCase& c : p.cases) p.group.push_back(c.box);
+    thread_local std::map<std::vector<int64_t>, std::vector<uint8_t>> masks;
+    std::vector<int64_t> key;  // the group's layout relative to its first case
+    for (const Box& g : p.group)
+      key.insert(key.end(), {g.x - p.group[0].x, g.y - p.group[0].y, g.z - p.group[0].z,
+                             g.size_x, g.size_y, g.size_z});
+    key.push_back(static_cast<int64_t>(order_->robot()));
+    auto it = masks.find(key);
+    if (it == masks.end()) {
+      if (masks.size() > 4096) masks.clear();
+      it = masks.emplace(std::move(key), order_->InternalMasks(p.group)).first;
+    }
+    p.internal = &it->second;
+    p.position = order_->FindPosition(boxes_, p.group, *p.internal);
+    if (p.position < 0) return false;
+  }
+  return true;
+}
+
+void State::Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p) {
+  const Problem& pb = ctx.problem();
+  for (const auto& [k, l] : p.loads) {
+    PlacedCase& c = cases_[k];
+    c.carried.g += l.g, c.carried.mx += l.mx, c.carried.my += l.my;
+    c.capacity_g -= l.g;
+  }
+  if (order_) order_->Insert(boxes_, p.group, *p.internal, p.position);
+  const uint32_t offset = static_cast<uint32_t>(supports_.size());
+  supports_.insert(supports_.end(), p.supports.begin(), p.supports.end());
+  for (size_t k = 0; k < p.cases.size(); ++k) {
+    PlacedCase c = p.cases[k];
+    c.support_begin += offset;
+    const int32_t index = static_cast<int32_t>(cases_.size());
+    const Box& b = c.box;
+    surface_.Cover(b.x, b.y, b.max_x(), b.max_y(), b.max_z(), index);
+    const int type = pb.orientations[block[k].orientation].type;
+    --remaining_[type];
+    volume_ += b.volume();
+    weight_ += c.weight_g;
+    support_count_ += c.support_count;
+    bounds_ = cases_.empty() ? b : BoundingBox(bounds_, b);
+    hash_ ^= CaseKey(type, b);
+    boxes_.push_back(b);
+    cases_.push_back(c);
+  }
+  done_ = std::all_of(remaining_.begin(), remaining_.end(), [](int64_t r) { return r == 0; });
+}
+
+bool State::TryApply(const Context& ctx, const Move& m, int64_t& effort) {
+  thread_local std::vector<BlockCase> block;
+  thread_local Pending p;
+  BlockCases(ctx, m, block);
+  if (!Check(ctx, block, p, effort)) return false;
+  Commit(ctx, block, p);
+  return true;
+}
+
+void State::RaiseLowest(const Context& ctx) {
+  const int64_t top = ctx.problem().order->pallet.max_load_height_mm;
+  const int lowest = surface_.Lowest();
+  const TopSurface::Face f = surface_.faces()[lowest];
+  int64_t next = surface_.NextLevelAround(lowest);
+  if (next < 0) {
+    for (const TopSurface::Face& g : surface_.faces())
+      if (g.z > f.z && (next < 0 || g.z < next)) next = g.z;
+  }
+  if (next < 0 || next > top) next = top;
+  surface_.Cover(f.x0, f.y0, f.x1, f.y1, next, TopSurface::kWaste);
+  // Done when no case left fits above the lowest face any more.
+  const int64_t room = top - surface_.faces()[surface_.Lowest()].z;
+  bool fits = false;
+  for (const Orientation& o : ctx.problem().orientations)
+    fits |= remaining_[o.type] > 0 && o.sz <= room;
+  if (!fits) done_ = true;
+}
+
+std::vector<State> State::Children(const Context& ctx, int want, int64_t& effort) {
+  std::vector<State> children;
+  thread_local std::vector<Move> moves;
+  thread_local std::vector<BlockCase> block;
+  Pending p;
+  while (!done_) {
+    for (int limit : {4 * want, 0}) {
+      Candidates(ctx, limit, moves);
+      for (const Move& m : moves) {
+        BlockCases(ctx, m, block);
+        if (!Check(ctx, block, p, effort)) continue;
+        children.push_back(*this);
+        children.back().Commit(ctx, block, p);
+        if (static_cast<int>(children.size()) >= want) return children;
+      }
+      if (!children.empty() || static_cast<int>(moves.size()) < 4 * want) break;
+      children.clear();
+    }
+    if (!children.empty()) return children;
+    RaiseLowest(ctx);
+  }
+  return children;
+}
+
+bool State::Complete(const Context& ctx, int64_t& effort, const StopToken& stop) {
+  thread_local std::vector<Move> moves;
+  while (!done_) {
+    if (stop.stop_requested()) return false;
+    bool placed = false;
+    for (int limit : {4, 0}) {
+      Candidates(ctx, limit, moves);
+      for (const Move& m : moves) {
+        if (TryApply(ctx, m, effort)) {
+          placed = true;
+          break;
+        }
+      }
+      if (placed || static_cast<int>(moves.size()) < 4) break;
+    }
+    if (!placed) RaiseLowest(ctx);
+  }
+  return true;
+}
+
+}  // namespace palletplan::lookahead
