@@ -13,6 +13,8 @@ add_library(palletplan_planner
   robot_access.cc
   lookahead_state.cc
   lookahead_planner.cc
+  unplaced.cc
+  order_planner.cc
 )
 add_library(palletplan::planner ALIAS palletplan_planner)
 target_include_directories(palletplan_planner PUBLIC ${PROJECT_SOURCE_DIR})

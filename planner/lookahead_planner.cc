@@ -4,13 +4,14 @@
 #include <atomic>
 #include <chrono>
 #include <mutex>
+#include <memory>
 #include <optional>
 #include <thread>
 
-#include "absl/strings/str_cat.h"
 #include "planner/beam_search.h"
 #include "planner/lookahead_state.h"
 #include "planner/metrics.h"
+#include "planner/unplaced.h"
 
 namespace palletplan::lookahead {
 namespace {
@@ -124,89 +125,82 @@ Plan ToPlan(const Order& order, const Problem& problem, const State& s) {
   return plan;
 }
 
-void AddUnplaced(const Order& order, const Problem& problem, const State& s, StopReason stopped,
-                 Plan& plan) {
-  for (size_t t = 0; t < order.case_types.size(); ++t) {
-    const int64_t left = s.remaining()[t];
-    if (left == 0) continue;
-    const CaseType& c = order.case_types[t];
-    const bool fits = std::any_of(problem.orientations.begin(), problem.orientations.end(),
-                                  [&](const Orientation& o) { return o.type == static_cast<int>(t); });
-    std::string reason;
-    if (stopped != StopReason::kNone) {
-      reason = absl::StrCat("planning stopped (", StopReasonName(stopped),
-                            ") before a place was found");
-    } else if (!fits) {
-      reason = "larger than the pallet's load space in every allowed orientation";
-    } else if (order.pallet.max_load_weight_g > 0 &&
-               s.total_weight_g() + c.weight_g > order.pallet.max_load_weight_g) {
-      reason = "pallet.max_load_weight_kg would be exceeded";
-    } else {
-      reason =
-          "no room left on the pallet where it meets the placement rules (space, max load "
-          "height, support, load on top, loading order)";
-    }
-    plan.unplaced.push_back({c.sku, left, std::move(reason)});
-  }
-}
-
 }  // namespace
 
 Plan PlanLookahead(const Order& order, const BeamSearchParams& params, StopToken stop,
                    const ProgressFn& progress) {
   const auto start = std::chrono::steady_clock::now();
-  const Problem problem(order, params);
-  const Context ctx(problem);
+  // The variants searched side by side: the params as given, and (unless
+  // they already say so) one layer per block, for interlocked stacks.
+  std::vector<std::unique_ptr<Problem>> problems;
+  problems.push_back(std::make_unique<Problem>(order, params));
+  if (params.try_single_layers && params.blocks && params.max_block_layers != 1) {
+    BeamSearchParams layers = params;
+    layers.max_block_layers = 1;
+    problems.push_back(std::make_unique<Problem>(order, layers));
+  }
+  std::vector<std::unique_ptr<Context>> contexts;
+  for (const auto& p : problems) contexts.push_back(std::make_unique<Context>(*p));
+  const int variants = static_cast<int>(contexts.size());
   const int threads = params.threads > 0 ? params.threads
                                          : static_cast<int>(std::thread::hardware_concurrency());
-  const int64_t budget = params.search_effort_k * 1000;
+  const int64_t budget = params.search_effort_m * 1'000'000;
   int64_t effort = 0;
   Best best;
   StopReason stopped = StopReason::kNone;
 
-  // Width 1 is the greedy completion of the empty pallet.
-  State root(ctx);
-  {
-    State greedy = root;
-    if (greedy.Complete(ctx, effort, stop)) {
-      best.Offer(ctx, greedy, 1);
-    } else {
-      stopped = stop.Poll();
-      best.state = std::move(greedy);  // the partial stack: nothing finished
-    }
-  }
   std::vector<int> widths;
   for (int w = 2; w <= params.max_beam_width; w *= 2) widths.push_back(w);
-  int runs_done = 1;
-  const int runs_total = 1 + static_cast<int>(widths.size());
+  int runs_done = 0;
+  const int runs_total = variants * (1 + static_cast<int>(widths.size()));
   auto report = [&](int w, int iteration) {
     if (!progress || !best.state) return;
     progress({w, iteration, static_cast<int>(best.state->cases().size()), best.value, runs_done,
               runs_total});
   };
-  report(1, 0);
-  int64_t last_run = effort;
-  for (int w : widths) {
-    if (stopped != StopReason::kNone || effort >= budget) break;
-    // A run of twice the width costs about four times the last: do not start
-    // one that the budget cannot hold.
-    if (effort + 2 * last_run > budget) break;
+  // Width 1 is the greedy completion of the empty pallet.
+  std::vector<int64_t> last_run(variants, 0);
+  for (int v = 0; v < variants && stopped == StopReason::kNone; ++v) {
+    State greedy(*contexts[v]);
     const int64_t before = effort;
-    LookaheadScheme scheme(ctx, w, threads, budget, effort, best, stop);
-    BeamResult<State> r = BeamSearch(scheme, root, w, stop,
-                                     [&](int iteration, const std::vector<State>&) {
-                                       report(w, iteration);
-                                     });
-    if (r.best_finished) best.Offer(ctx, *r.best_finished, w);
-    stopped = r.stopped;
-    last_run = effort - before;
+    if (greedy.Complete(*contexts[v], effort, stop)) {
+      best.Offer(*contexts[v], greedy, 1);
+    } else {
+      stopped = stop.Poll();
+      if (!best.state) best.state = std::move(greedy);  // a partial stack: nothing finished
+    }
+    last_run[v] = effort - before;
     ++runs_done;
+  }
+  report(1, 0);
+  for (int w : widths) {
+    for (int v = 0; v < variants; ++v) {
+      if (stopped != StopReason::kNone || effort >= budget) break;
+      // A run of twice the width costs about four times the last: start one
+      // only while at least twice the last is left (Exhausted() cuts it).
+      if (effort + 2 * last_run[v] > budget) continue;
+      const int64_t before = effort;
+      const Context& ctx = *contexts[v];
+      LookaheadScheme scheme(ctx, w, threads, budget, effort, best, stop);
+      BeamResult<State> r = BeamSearch(scheme, State(ctx), w, stop,
+                                       [&](int iteration, const std::vector<State>&) {
+                                         report(w, iteration);
+                                       });
+      if (r.best_finished) best.Offer(ctx, *r.best_finished, w);
+      stopped = r.stopped;
+      last_run[v] = effort - before;
+      ++runs_done;
+    }
   }
   report(best.width, 0);
 
-  Plan plan = ToPlan(order, problem, *best.state);
+  Plan plan = ToPlan(order, *problems.front(), *best.state);
   plan.best_k = best.width;
-  AddUnplaced(order, problem, *best.state, best.finished ? StopReason::kNone : stopped, plan);
+  AddUnplaced(order, best.state->remaining(), best.state->total_weight_g(),
+              best.finished ? StopReason::kNone : stopped,
+              "no room left on the pallet where it meets the placement rules (space, max load "
+              "height, support, load on top, loading order)",
+              plan);
   plan.stopped = stopped;
   plan.metrics.runtime_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -8,14 +8,14 @@
 // at every step) and taking the value of the finished stack (volume over
 // the load space + w_global_score x eq. 1), the principle of Araya & Riff's
 // beam search with greedy evaluation (2014). The beam is widened 1, 2, 4, ...
-// (max_beam_width) while the effort budget (search_effort_k, cases put down
-// by the completions) lasts; every completion is a finished plan, and the
+// (max_beam_width) while the effort budget (search_effort_m, work units
+// counted by the state's operations) lasts; every completion is a finished plan, and the
 // best of them all is the result.
 //
 // Anytime: a stop (deadline, cancel) returns the best finished plan so far,
 // marked stopped. Deterministic for the same order and params, whatever the
 // thread count, when no stop cuts the search: the budget is counted in
-// cases, not seconds, and the completions of an iteration are combined in a
+// work units, not seconds, and the completions of an iteration are combined in a
 // fixed order.
 #pragma once
 

@@ -42,17 +42,21 @@ struct Staircase {
   // [0, bu) x [0, bv) meets an obstacle iff bu > pu and bv > pv.
   std::vector<std::pair<int64_t, int64_t>> steps;
 
-  Staircase(const TopSurface& s, int64_t ax_, int64_t ay_, int dx_, int dy_, int64_t z)
-      : ax(ax_), ay(ay_), dx(dx_), dy(dy_) {
+  // Starts the staircase of corner (ax, ay) facing (dx, dy) on `s`.
+  void Reset(const TopSurface& s, int64_t ax_, int64_t ay_, int dx_, int dy_) {
+    ax = ax_, ay = ay_, dx = dx_, dy = dy_;
     U = dx > 0 ? s.length() - ax : ax;
     V = dy > 0 ? s.width() - ay : ay;
-    for (const TopSurface::Face& f : s.faces()) {
-      if (f.z <= z) continue;
-      const int64_t u0 = dx > 0 ? f.x0 - ax : ax - f.x1, u1 = dx > 0 ? f.x1 - ax : ax - f.x0;
-      const int64_t v0 = dy > 0 ? f.y0 - ay : ay - f.y1, v1 = dy > 0 ? f.y1 - ay : ay - f.y0;
-      if (u1 <= 0 || v1 <= 0) continue;
-      steps.push_back({std::max<int64_t>(0, u0), std::max<int64_t>(0, v0)});
-    }
+    steps.clear();
+  }
+  // Adds a face higher than the lowest one.
+  void Add(const TopSurface::Face& f) {
+    const int64_t u0 = dx > 0 ? f.x0 - ax : ax - f.x1, u1 = dx > 0 ? f.x1 - ax : ax - f.x0;
+    const int64_t v0 = dy > 0 ? f.y0 - ay : ay - f.y1, v1 = dy > 0 ? f.y1 - ay : ay - f.y0;
+    if (u1 <= 0 || v1 <= 0) return;
+    steps.push_back({std::max<int64_t>(0, u0), std::max<int64_t>(0, v0)});
+  }
+  void Finish() {
     std::sort(steps.begin(), steps.end());
     for (size_t k = 1; k < steps.size(); ++k)
       steps[k].second = std::min(steps[k].second, steps[k - 1].second);
@@ -65,8 +69,8 @@ struct Staircase {
     return std::min(V, std::prev(it)->second);
   }
   // The maximal free rectangles (bu, bv), by growing bu (and shrinking bv).
-  std::vector<std::pair<int64_t, int64_t>> Maximal() const {
-    std::vector<std::pair<int64_t, int64_t>> out;
+  void Maximal(std::vector<std::pair<int64_t, int64_t>>& out) const {
+    out.clear();
     auto add = [&](int64_t bu, int64_t bv) {
       bu = std::min(bu, U);
       if (bu <= 0 || bv <= 0) return;
@@ -81,10 +85,9 @@ struct Staircase {
       const int64_t pu = steps[k].first;
       add(pu, v);
       while (k < steps.size() && steps[k].first == pu) v = std::min(v, steps[k++].second);
-      if (v == 0) return out;
+      if (v == 0) return;
     }
     add(U, v);
-    return out;
   }
   // The footprint in the plan frame of a block bu x bv at this corner.
   Box Place(int64_t bu, int64_t bv, int64_t z, int64_t bz) const {
@@ -92,16 +95,54 @@ struct Staircase {
   }
 };
 
-// Whether the unit square beside (x, y) is a wall for a face at height z.
-bool Wall(const TopSurface& s, int64_t x, int64_t y, int64_t z) {
-  if (x < 0 || y < 0 || x >= s.length() || y >= s.width()) return true;
-  const int f = s.FaceAt(x, y);
-  return f < 0 || s.faces()[f].z > z;
-}
+// The four corners of the lowest face with their staircases, maximal free
+// rectangles and walls (how many of the two unit squares just outside the
+// corner, along each side, are off the deck or higher), from one pass over
+// the faces.
+struct Corners {
+  Staircase st[4];
+  int walls[4] = {};
+  std::vector<std::pair<int64_t, int64_t>> maximal[4];
+  int64_t max_area = 0;
+
+  void Build(const TopSurface& s, const TopSurface::Face& t) {
+    const int64_t xs[4] = {t.x0, t.x1, t.x0, t.x1}, ys[4] = {t.y0, t.y0, t.y1, t.y1};
+    const int dxs[4] = {1, -1, 1, -1}, dys[4] = {1, 1, -1, -1};
+    // The squares beside each corner: along x (left or right of it) and
+    // along y (behind or in front of it).
+    int64_t px[8], py[8];
+    for (int c = 0; c < 4; ++c) {
+      st[c].Reset(s, xs[c], ys[c], dxs[c], dys[c]);
+      px[2 * c] = dxs[c] > 0 ? xs[c] - 1 : xs[c], py[2 * c] = dys[c] > 0 ? ys[c] : ys[c] - 1;
+      px[2 * c + 1] = dxs[c] > 0 ? xs[c] : xs[c] - 1, py[2 * c + 1] = dys[c] > 0 ? ys[c] - 1 : ys[c];
+    }
+    bool wall[8];
+    for (int k = 0; k < 8; ++k)
+      wall[k] = px[k] < 0 || py[k] < 0 || px[k] >= s.length() || py[k] >= s.width();
+    for (const TopSurface::Face& f : s.faces()) {
+      if (f.z <= t.z) continue;
+      for (int c = 0; c < 4; ++c) st[c].Add(f);
+      for (int k = 0; k < 8; ++k)
+        wall[k] |= f.x0 <= px[k] && px[k] < f.x1 && f.y0 <= py[k] && py[k] < f.y1;
+    }
+    max_area = 0;
+    for (int c = 0; c < 4; ++c) {
+      st[c].Finish();
+      walls[c] = wall[2 * c] + wall[2 * c + 1];
+      st[c].Maximal(maximal[c]);
+      for (auto [u, v] : maximal[c]) max_area = std::max(max_area, u * v);
+    }
+  }
+};
 
 bool Better(const Move& a, const Move& b) {
   if (a.volume != b.volume) return a.volume > b.volume;
   return a.walls > b.walls;
+}
+
+bool BetterRank(const Move& a, const Move& b) {
+  if (a.rank != b.rank) return a.rank > b.rank;
+  return Better(a, b);
 }
 
 }  // namespace
@@ -220,27 +261,23 @@ double State::Value(const Context& ctx) const {
   return v;
 }
 
-void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out) const {
+void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out,
+                       int64_t& effort) const {
   out.clear();
   if (done_) return;
+  const int64_t faces = static_cast<int64_t>(surface_.faces().size());
+  effort += 7 * faces;  // the lowest face, four staircases, the walls
   const Problem& pb = ctx.problem();
   const Pallet& pal = pb.order->pallet;
   const BeamSearchParams& params = pb.params;
   const TopSurface::Face t = surface_.faces()[surface_.Lowest()];
   const int64_t z = t.z, room = pal.max_load_height_mm - z;
-  std::vector<Staircase> corners;
-  for (auto [cx, cy, dx, dy] : {std::tuple{t.x0, t.y0, 1, 1}, {t.x1, t.y0, -1, 1},
-                                {t.x0, t.y1, 1, -1}, {t.x1, t.y1, -1, -1}})
-    corners.emplace_back(surface_, cx, cy, dx, dy, z);
-  std::vector<int> walls;
-  std::vector<std::vector<std::pair<int64_t, int64_t>>> maximal;
-  int64_t max_area = 0;
-  for (const Staircase& c : corners) {
-    walls.push_back(Wall(surface_, c.dx > 0 ? c.ax - 1 : c.ax, c.dy > 0 ? c.ay : c.ay - 1, z) +
-                    Wall(surface_, c.dx > 0 ? c.ax : c.ax - 1, c.dy > 0 ? c.ay - 1 : c.ay, z));
-    maximal.push_back(c.Maximal());
-    for (auto [u, v] : maximal.back()) max_area = std::max(max_area, u * v);
-  }
+  thread_local Corners corner_set;
+  corner_set.Build(surface_, t);
+  const Staircase* corners = corner_set.st;
+  const int* walls = corner_set.walls;
+  const auto& maximal = corner_set.maximal;
+  const int64_t max_area = corner_set.max_area;
   const double weight_left = pal.max_load_weight_g > 0
                                  ? static_cast<double>(pal.max_load_weight_g - weight_)
                                  : kNoLimit;
@@ -264,14 +301,16 @@ void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out) co
       n = std::min<int64_t>(n, static_cast<int64_t>(weight_left / ct.weight_g));
     if (n <= 0) continue;
     int64_t nz_max = params.blocks ? std::min<int64_t>(n, room / o.sz) : 1;
+    if (params.max_block_layers > 0) nz_max = std::min<int64_t>(nz_max, params.max_block_layers);
     if (ct.max_load_on_top_g > 0 && ct.weight_g > 0)
       nz_max = std::min<int64_t>(nz_max, 1 + ct.max_load_on_top_g / ct.weight_g);
     const double case_volume = static_cast<double>(o.sx * o.sy * o.sz);
     if (static_cast<int>(out.size()) >= 2 * std::max(limit, 1)) bar = threshold();
     const int64_t most = params.blocks ? (max_area / (o.sx * o.sy)) * nz_max : 1;
     if (bar >= 0 && std::min(n, most) * case_volume < bar) continue;
-    for (size_t c = 0; c < corners.size(); ++c) {
+    for (int c = 0; c < 4; ++c) {
       const Staircase& st = corners[c];
+      effort += 1 + static_cast<int64_t>(maximal[c].size());
       int64_t best_per_layer = 0;
       for (int64_t nz : {nz_max, int64_t{1}}) {
         const int64_t per_layer = params.blocks ? n / nz : 1;
@@ -345,17 +384,57 @@ void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out) co
   }
   // Best first; equal moves at different corners are duplicates.
   std::stable_sort(out.begin(), out.end(), Better);
+  const bool interlock = params.w_interlock > 0;
+  // With w_interlock, the best few by volume are ranked again by the
+  // support their cases get.
+  const int keep = limit <= 0 ? 0 : interlock ? std::max(2 * limit, 16) : limit;
   std::vector<Move> unique;
-  for (const Move& m : out) {
+  for (Move& m : out) {
     const bool dup = std::any_of(unique.begin(), unique.end(), [&](const Move& u) {
       return u.orientation == m.orientation && u.pattern == m.pattern &&
              u.alternate == m.alternate && u.nx == m.nx && u.ny == m.ny && u.nz == m.nz &&
              u.x == m.x && u.y == m.y;
     });
-    if (!dup) unique.push_back(m);
-    if (limit > 0 && static_cast<int>(unique.size()) >= limit) break;
+    if (dup) continue;
+    m.rank = m.volume;
+    unique.push_back(m);
+    if (keep > 0 && static_cast<int>(unique.size()) >= keep) break;
+  }
+  if (interlock) {
+    for (Move& m : unique)
+      m.rank = m.volume * (1 + params.w_interlock * (MeanSupport(ctx, m, effort) - 1));
+    std::stable_sort(unique.begin(), unique.end(), BetterRank);
+    if (limit > 0 && static_cast<int>(unique.size()) > limit) unique.resize(limit);
   }
   out = std::move(unique);
+}
+
+double State::MeanSupport(const Context& ctx, const Move& m, int64_t& effort) const {
+  thread_local std::vector<BlockCase> block;
+  thread_local std::vector<TopSurface::Contact> contacts;
+  BlockCases(ctx, m, block);
+  int64_t supports = 0;
+  size_t layer_begin = 0, prev_begin = 0;
+  for (size_t k = 0; k < block.size(); ++k) {
+    const Box& b = block[k].box;
+    if (k > 0 && b.z != block[k - 1].box.z) prev_begin = layer_begin, layer_begin = k;
+    if (b.z == m.z) {
+      surface_.ContactsAt(b, b.z, contacts);
+      effort += static_cast<int64_t>(surface_.faces().size());
+      std::vector<int32_t> owners;
+      for (const TopSurface::Contact& c : contacts)
+        if (std::find(owners.begin(), owners.end(), c.owner) == owners.end())
+          owners.push_back(c.owner);
+      supports += static_cast<int64_t>(owners.size());
+    } else if (!m.alternate) {
+      supports += 1;  // a grid or pattern layer repeats the one below
+    } else {
+      for (size_t j = prev_begin; j < layer_begin; ++j)
+        supports += FootprintOverlap(b, block[j].box) > 0;
+      effort += static_cast<int64_t>(layer_begin - prev_begin);
+    }
+  }
+  return block.empty() ? 0 : static_cast<double>(supports) / block.size();
 }
 
 bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
@@ -417,8 +496,9 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
   };
 
   const int64_t base_z = block.front().box.z;
+  const int64_t faces = static_cast<int64_t>(surface_.faces().size());
   for (const BlockCase& bc : block) {
-    ++effort;
+    effort += 1 + (bc.box.z == block.front().box.z ? faces : static_cast<int64_t>(p.cases.size()));
     const Box& b = bc.box;
     const Orientation& o = pb.orientations[bc.orientation];
     const CaseType& ct = pb.order->case_types[o.type];
@@ -434,8 +514,15 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
       // On the surface: the faces at its base height under it.
       surface_.ContactsAt(b, b.z, contacts);
       for (const TopSurface::Contact& c : contacts) {
-        p.supports.push_back({c.owner, c.rect.base_area()});
         area += c.rect.base_area();
+        // A case's top may be split into several faces: one support each.
+        auto same = std::find_if(p.supports.begin() + pc.support_begin, p.supports.end(),
+                                 [&](const Support& s) { return s.index == c.owner; });
+        if (same != p.supports.end()) {
+          same->area_mm2 += c.rect.base_area();
+          continue;
+        }
+        p.supports.push_back({c.owner, c.rect.base_area()});
         supporters_opaque &= c.owner == TopSurface::kDeck || cases_[c.owner].opaque;
       }
     } else {
@@ -494,13 +581,16 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
     }
     p.internal = &it->second;
     p.position = order_->FindPosition(boxes_, p.group, *p.internal);
+    effort += static_cast<int64_t>(boxes_.size() * p.group.size());
     if (p.position < 0) return false;
   }
   return true;
 }
 
-void State::Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p) {
+void State::Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
+                   int64_t& effort) {
   const Problem& pb = ctx.problem();
+  effort += static_cast<int64_t>(p.cases.size() * surface_.faces().size());
   for (const auto& [k, l] : p.loads) {
     PlacedCase& c = cases_[k];
     c.carried.g += l.g, c.carried.mx += l.mx, c.carried.my += l.my;
@@ -533,11 +623,12 @@ bool State::TryApply(const Context& ctx, const Move& m, int64_t& effort) {
   thread_local Pending p;
   BlockCases(ctx, m, block);
   if (!Check(ctx, block, p, effort)) return false;
-  Commit(ctx, block, p);
+  Commit(ctx, block, p, effort);
   return true;
 }
 
-void State::RaiseLowest(const Context& ctx) {
+void State::RaiseLowest(const Context& ctx, int64_t& effort) {
+  effort += 3 * static_cast<int64_t>(surface_.faces().size());
   const int64_t top = ctx.problem().order->pallet.max_load_height_mm;
   const int lowest = surface_.Lowest();
   const TopSurface::Face f = surface_.faces()[lowest];
@@ -563,19 +654,19 @@ std::vector<State> State::Children(const Context& ctx, int want, int64_t& effort
   Pending p;
   while (!done_) {
     for (int limit : {4 * want, 0}) {
-      Candidates(ctx, limit, moves);
+      Candidates(ctx, limit, moves, effort);
       for (const Move& m : moves) {
         BlockCases(ctx, m, block);
         if (!Check(ctx, block, p, effort)) continue;
         children.push_back(*this);
-        children.back().Commit(ctx, block, p);
+        children.back().Commit(ctx, block, p, effort);
         if (static_cast<int>(children.size()) >= want) return children;
       }
       if (!children.empty() || static_cast<int>(moves.size()) < 4 * want) break;
       children.clear();
     }
     if (!children.empty()) return children;
-    RaiseLowest(ctx);
+    RaiseLowest(ctx, effort);
   }
   return children;
 }
@@ -586,7 +677,7 @@ bool State::Complete(const Context& ctx, int64_t& effort, const StopToken& stop)
     if (stop.stop_requested()) return false;
     bool placed = false;
     for (int limit : {4, 0}) {
-      Candidates(ctx, limit, moves);
+      Candidates(ctx, limit, moves, effort);
       for (const Move& m : moves) {
         if (TryApply(ctx, m, effort)) {
           placed = true;
@@ -595,7 +686,7 @@ bool State::Complete(const Context& ctx, int64_t& effort, const StopToken& stop)
       }
       if (placed || static_cast<int>(moves.size()) < 4) break;
     }
-    if (!placed) RaiseLowest(ctx);
+    if (!placed) RaiseLowest(ctx, effort);
   }
   return true;
 }

@@ -64,6 +64,7 @@ struct Move {
   int64_t size_x = 0, size_y = 0, size_z = 0;
   int64_t cases = 0;
   double volume = 0;  // of the cases, mm³
+  double rank = 0;    // volume, or with w_interlock the volume weighted by support
   int walls = 0;      // sides of the footprint's corner that touch a wall (0..2)
   int corner = 0;
 };
@@ -117,17 +118,22 @@ class State {
   // `limit` > 0 (the best; the rest are bounded away), all when 0. Each
   // fits the space; whether it meets the statics, load and loading-order
   // rules is decided by TryApply. Empty when done().
-  void Candidates(const Context& ctx, int limit, std::vector<Move>& out) const;
+  void Candidates(const Context& ctx, int limit, std::vector<Move>& out, int64_t& effort) const;
 
   // Puts `m` down when every case of it stands (support rule), no case
   // below takes more than its load limit or tips, the pallet's weight limit
   // holds and the loading order can take it; returns false and leaves the
-  // state unchanged otherwise. `effort` counts the cases tried.
+  // state unchanged otherwise.
+  //
+  // `effort` (here and below) counts the work done, in units of about one
+  // face of the top surface visited, one candidate block sized or one pair
+  // of cases related for the loading order: a measure of time that repeats
+  // exactly, for the search budget.
   bool TryApply(const Context& ctx, const Move& m, int64_t& effort);
 
   // Gives up the lowest face: it becomes waste at the next height around it
   // (the load height when none), so the next face can be tried.
-  void RaiseLowest(const Context& ctx);
+  void RaiseLowest(const Context& ctx, int64_t& effort);
 
   // Brings the state to a face where some move is valid, raising faces
   // that take none, and returns up to `want` valid moves there as applied
@@ -140,9 +146,14 @@ class State {
 
  private:
   struct Pending;
+  // The mean number of supports the cases of `m` would have (the deck
+  // counting as one), from the faces under its bottom layer and the layers
+  // of its own.
+  double MeanSupport(const Context& ctx, const Move& m, int64_t& effort) const;
   bool Check(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
              int64_t& effort) const;
-  void Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p);
+  void Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
+              int64_t& effort);
 
   TopSurface surface_;
   std::vector<PlacedCase> cases_;

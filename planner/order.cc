@@ -134,24 +134,34 @@ absl::StatusOr<Order> BuildOrder(const RawOrder& raw, const OrderLimits& limits)
         c.allowed_up[static_cast<int>(*it.allowed_up[j])] = true;
       }
     }
-    // The case must fit on the pallet in at least one allowed orientation.
-    bool fits = false;
-    for (int s = 0; s < 3; ++s) {
-      if (!c.allowed_up[s]) continue;
-      const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
-      const bool flat = (u.a <= order.pallet.length_mm && u.b <= order.pallet.width_mm) ||
-                        (u.b <= order.pallet.length_mm && u.a <= order.pallet.width_mm);
-      if (flat && u.h <= order.pallet.max_load_height_mm) fits = true;
-    }
-    if (!fits)
-      return absl::InvalidArgumentError(absl::StrCat(
-          f, ": case ", c.length_mm, " x ", c.width_mm, " x ", c.height_mm,
-          " mm does not fit on the pallet ", order.pallet.length_mm, " x ",
-          order.pallet.width_mm, " x ", order.pallet.max_load_height_mm,
-          " mm in any allowed orientation"));
     order.case_types.push_back(std::move(c));
+    if (raw.reject_unfit) {
+      const std::string why = UnfitReason(order, static_cast<int>(order.case_types.size()) - 1);
+      if (!why.empty()) return absl::InvalidArgumentError(absl::StrCat(f, ": case ", why));
+    }
   }
   return order;
+}
+
+std::string UnfitReason(const Order& order, int type) {
+  const CaseType& c = order.case_types[type];
+  const Pallet& p = order.pallet;
+  bool fits = false;
+  for (int s = 0; s < 3; ++s) {
+    if (!c.allowed_up[s]) continue;
+    const UprightSize u = SizeWithUp(c, static_cast<Side>(s));
+    const bool flat = (u.a <= p.length_mm && u.b <= p.width_mm) ||
+                      (u.b <= p.length_mm && u.a <= p.width_mm);
+    if (flat && u.h <= p.max_load_height_mm) fits = true;
+  }
+  if (!fits)
+    return absl::StrCat(c.length_mm, " x ", c.width_mm, " x ", c.height_mm,
+                        " mm does not fit on the pallet ", p.length_mm, " x ", p.width_mm, " x ",
+                        p.max_load_height_mm, " mm in any allowed orientation");
+  if (p.max_load_weight_g > 0 && c.weight_g > p.max_load_weight_g)
+    return absl::StrCat(c.weight_g / 1000.0, " kg is more than the pallet's max load weight of ",
+                        p.max_load_weight_g / 1000.0, " kg");
+  return "";
 }
 
 }  // namespace palletplan

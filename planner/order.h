@@ -43,6 +43,10 @@ struct RawOrder {
   std::string order_id;
   RawPallet pallet;
   std::vector<RawItem> items;
+  // A case that fits on the pallet in no allowed orientation, or weighs more
+  // than the pallet may carry, is refused (INVALID_ARGUMENT naming the item)
+  // instead of coming back unplaced with its reason.
+  bool reject_unfit = false;
 };
 
 // ---- Validated domain ----
@@ -81,7 +85,9 @@ struct OrderLimits {
 
 // Validates `raw` and converts it. Sizes are rounded to whole millimetres:
 // box sides up (the planned space always holds the real box), pallet sides
-// and height down; masses to whole grams.
+// and height down; masses to whole grams. A case that can never go on the
+// pallet (UnfitReason) stays in the order, for the planner to report, unless
+// raw.reject_unfit.
 //
 // Errors: INVALID_ARGUMENT with the field path and the rule, e.g.
 // "items[3].length_mm: must be > 0, got -5"; RESOURCE_EXHAUSTED when the
@@ -96,5 +102,10 @@ struct UprightSize {
 UprightSize SizeWithUp(const CaseType& c, Side up);
 
 const char* SideName(Side s);  // "LENGTH", "WIDTH", "HEIGHT"
+
+// Why a case of type `type` can never go on the order's pallet: larger than
+// the load space in every allowed orientation, or heavier than the pallet's
+// max load weight; empty when it can.
+std::string UnfitReason(const Order& order, int type);
 
 }  // namespace palletplan

@@ -11,6 +11,7 @@
 #include "planner/lookahead_planner.h"
 #include "planner/metrics.h"
 #include "planner/pallet_state.h"
+#include "planner/unplaced.h"
 
 namespace palletplan {
 namespace {
@@ -90,26 +91,10 @@ Plan ToPlan(const Order& order, const Problem& problem, const PalletState& state
   return plan;
 }
 
-void AddUnplaced(const Order& order, const PalletState& state, StopReason stopped, Plan& plan) {
-  for (size_t t = 0; t < order.case_types.size(); ++t) {
-    const int64_t left = state.remaining()[t];
-    if (left == 0) continue;
-    const CaseType& c = order.case_types[t];
-    std::string reason;
-    if (stopped != StopReason::kNone) {
-      reason = absl::StrCat("planning stopped (", StopReasonName(stopped),
-                            ") before a place was found");
-    } else if (order.pallet.max_load_weight_g > 0 &&
-               state.total_weight_g() + c.weight_g > order.pallet.max_load_weight_g) {
-      reason = "pallet.max_load_weight_kg would be exceeded";
-    } else {
-      reason =
-          "no position on the final stack meets the placement constraints (space, max load "
-          "height, support of two opposite edges and of the centre of mass, load on top)";
-    }
-    plan.unplaced.push_back({c.sku, left, std::move(reason)});
-  }
-}
+// Schuster's account of its placement rules, for Plan::unplaced.
+constexpr char kNoPosition[] =
+    "no position on the final stack meets the placement constraints (space, max load "
+    "height, support of two opposite edges and of the centre of mass, load on top)";
 
 }  // namespace
 
@@ -125,8 +110,10 @@ BeamSearchParams SanitizeParams(BeamSearchParams p) {
   if (!(p.support_divisor > 0)) p.support_divisor = 2.5;
   p.threads = std::clamp(p.threads, 0, 64);
   if (!(p.w_global_score >= 0)) p.w_global_score = 0;
-  p.search_effort_k = std::clamp<int64_t>(p.search_effort_k, 0, 1'000'000'000);
+  if (!(p.w_interlock >= 0)) p.w_interlock = 0;
+  p.search_effort_m = std::clamp<int64_t>(p.search_effort_m, 0, 1'000'000);
   p.max_beam_width = std::clamp(p.max_beam_width, 1, 1024);
+  p.max_block_layers = std::clamp(p.max_block_layers, 0, 1000);
   return p;
 }
 
@@ -232,12 +219,15 @@ Plan PlanPallet(const Order& order, const BeamSearchParams& raw_params, StopToke
   if (best) {
     plan = ToPlan(order, problem, *best->state);
     plan.best_k = best->k;
-    AddUnplaced(order, *best->state, best->stopped, plan);
+    AddUnplaced(order, best->state->remaining(), best->state->total_weight_g(), best->stopped,
+                kNoPosition, plan);
   } else {
     plan.order_id = order.order_id;
     plan.pallet = order.pallet;
     plan.metrics.boxes_ordered = order.total_boxes();
-    AddUnplaced(order, PalletState(problem), stopped, plan);
+    std::vector<int64_t> all;
+    for (const CaseType& c : order.case_types) all.push_back(c.quantity);
+    AddUnplaced(order, all, 0, stopped, kNoPosition, plan);
   }
   plan.stopped = stopped;
   plan.metrics.runtime_s =

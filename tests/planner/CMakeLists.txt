@@ -9,8 +9,14 @@ add_executable(planner_test
   plan_checker_test.cc
   quality_test.cc
   test_orders.cc
+  top_surface_test.cc
+  layer_patterns_test.cc
+  statics_test.cc
+  robot_access_test.cc
+  lookahead_test.cc
+  order_planner_test.cc
 )
-target_link_libraries(planner_test PRIVATE palletplan::planner palletplan::convert
+target_link_libraries(planner_test PRIVATE palletplan::planner palletplan::sequence palletplan::convert
   GTest::gtest_main)
 target_compile_definitions(planner_test PRIVATE
   PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}")

@@ -62,7 +62,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "items[1].quantity: must be > 0"},
         BadCase{"enum", [](RawOrder& r) { r.items[0].allowed_up = {std::nullopt}; },
                 "items[0].allowed_up[0]"},
-        BadCase{"too big", [](RawOrder& r) { r.items[1].length_mm = 1300; },
+        BadCase{"too big",
+                [](RawOrder& r) {
+                  r.items[1].length_mm = 1300;
+                  r.reject_unfit = true;
+                },
                 "items[1]: case 1300 x 200 x 100 mm does not fit"},
         BadCase{"duplicate", [](RawOrder& r) { r.items[1].sku.assign(1, 'A'); },
                 "items[1].sku: must be unique"},
@@ -91,9 +95,26 @@ TEST(BuildOrder, TooManyBoxesIsResourceExhausted) {
 TEST(BuildOrder, LyingDownAllowedMakesALongCaseFit) {
   OrderMaker m(1200, 800, 300);
   m.Add("A", 200, 200, 600, 1);  // upright it is taller than 300
+  m.raw.reject_unfit = true;
   EXPECT_NE(ErrorOf(m.raw).find("does not fit"), std::string::npos);
   m.raw.items[0].allowed_up = {Side::kLength};
   EXPECT_EQ(ErrorOf(m.raw), "");
+}
+
+TEST(BuildOrder, AnUnfitCaseStaysInTheOrderWithItsReason) {
+  // Without reject_unfit the order builds; the planner reports the case.
+  OrderMaker m(1200, 800, 300, 50);
+  m.Add("A", 200, 200, 600, 1).Add("B", 100, 100, 100, 2).Add("H", 100, 100, 100, 1, 60);
+  const Order order = m.Build();
+  ASSERT_EQ(order.case_types.size(), 3u);
+  EXPECT_NE(UnfitReason(order, 0).find("does not fit on the pallet 1200 x 800 x 300 mm"),
+            std::string::npos);
+  EXPECT_EQ(UnfitReason(order, 1), "");
+  EXPECT_NE(UnfitReason(order, 2).find("60 kg is more than the pallet's max load weight of 50 kg"),
+            std::string::npos);
+  m.raw.reject_unfit = true;
+  EXPECT_NE(ErrorOf(m.raw).find("items[0]: case 200 x 200 x 600 mm does not fit"),
+            std::string::npos);
 }
 
 }  // namespace

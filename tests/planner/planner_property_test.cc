@@ -19,7 +19,7 @@ BeamSearchParams Small(Algorithm a = Algorithm::kSchuster) {
   BeamSearchParams p;
   p.algorithm = a;
   p.k_max = 5;
-  p.search_effort_k = 20;
+  p.search_effort_m = 2;
   return p;
 }
 
@@ -178,7 +178,7 @@ TEST_P(EachAlgorithm, StopsWithin100msWithTheBestSoFar) {
   BeamSearchParams p;
   p.algorithm = GetParam();
   p.k_max = 25;
-  p.search_effort_k = 1'000'000;
+  p.search_effort_m = 1'000'000;
   StopSource source;
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));

@@ -18,7 +18,7 @@ namespace {
 struct Baseline {
   std::string file;
   Algorithm algorithm;
-  int budget;  // SCHUSTER: k_max; LOOKAHEAD: search_effort_k
+  int budget;  // SCHUSTER: k_max; LOOKAHEAD: search_effort_m
   double min_density, min_support;
   int64_t min_stacked;
   double min_utilisation;
@@ -61,7 +61,7 @@ TEST(Quality, NotBelowTheCommittedBaseline) {
     BeamSearchParams p;
     p.algorithm = b.algorithm;
     p.k_max = b.budget;
-    p.search_effort_k = b.budget;
+    p.search_effort_m = b.budget;
     const Plan plan = PlanPallet(order, p);
     EXPECT_GE(plan.metrics.stack_density, b.min_density);
     EXPECT_GE(plan.metrics.avg_box_support, b.min_support);

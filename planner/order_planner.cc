@@ -1,0 +1,130 @@
+#include "planner/order_planner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "absl/strings/str_cat.h"
+
+namespace palletplan {
+namespace {
+
+// The last two pallets are planned again as one when their cases take at
+// most this share of one pallet's load space (the best stacks reach 0.9-0.97).
+constexpr double kMergeFill = 0.97;
+
+int64_t Count(const std::vector<int64_t>& v) {
+  int64_t n = 0;
+  for (int64_t x : v) n += x;
+  return n;
+}
+
+// `order` with the quantities `left` (the same case types, in the same
+// order, so case_type indices carry over).
+Order WithQuantities(const Order& order, const std::vector<int64_t>& left) {
+  Order o = order;
+  for (size_t t = 0; t < o.case_types.size(); ++t) o.case_types[t].quantity = left[t];
+  return o;
+}
+
+}  // namespace
+
+int PalletLowerBound(const Order& order) {
+  const Pallet& p = order.pallet;
+  double volume = 0, weight = 0;
+  for (size_t t = 0; t < order.case_types.size(); ++t) {
+    const CaseType& c = order.case_types[t];
+    if (!UnfitReason(order, static_cast<int>(t)).empty()) continue;
+    volume += static_cast<double>(c.quantity) * c.length_mm * c.width_mm * c.height_mm;
+    weight += static_cast<double>(c.quantity) * c.weight_g;
+  }
+  const double space = static_cast<double>(p.length_mm) * p.width_mm * p.max_load_height_mm;
+  int bound = static_cast<int>(std::ceil(volume / space - 1e-12));
+  if (p.max_load_weight_g > 0)
+    bound = std::max(bound, static_cast<int>(std::ceil(weight / p.max_load_weight_g - 1e-12)));
+  return bound;
+}
+
+std::vector<int64_t> CasesLeft(const Order& order, const std::vector<Plan>& plans) {
+  std::vector<int64_t> left;
+  for (const CaseType& c : order.case_types) left.push_back(c.quantity);
+  for (const Plan& p : plans)
+    for (const Placement& pl : p.placements) --left[pl.case_type];
+  return left;
+}
+
+OrderPlan PlanOrder(const Order& order, const BeamSearchParams& params, int max_pallets,
+                    StopToken stop, const OrderProgressFn& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  OrderPlan out;
+  out.order_id = order.order_id;
+  out.lower_bound = PalletLowerBound(order);
+  std::vector<int64_t> left;
+  for (size_t t = 0; t < order.case_types.size(); ++t) {
+    const CaseType& c = order.case_types[t];
+    const std::string why = UnfitReason(order, static_cast<int>(t));
+    if (!why.empty()) out.unplaced.push_back({c.sku, c.quantity, why});
+    left.push_back(why.empty() ? c.quantity : 0);
+  }
+  const int cases_total = static_cast<int>(order.total_boxes());
+  int cases_placed = 0;
+  // Plans pallet `number` of the cases `cases`.
+  auto plan_pallet = [&](int number, const std::vector<int64_t>& cases,
+                         const BeamSearchParams& p) {
+    Plan plan = PlanPallet(WithQuantities(order, cases), p, stop, [&](const PlanProgress& pp) {
+      if (progress)
+        progress({number, number - 1, cases_placed, cases_total, pp});
+    });
+    plan.unplaced.clear();
+    return plan;
+  };
+  while (Count(left) > 0 && (max_pallets <= 0 || static_cast<int>(out.pallets.size()) < max_pallets)) {
+    Plan plan = plan_pallet(static_cast<int>(out.pallets.size()) + 1, left, params);
+    if (plan.stopped != StopReason::kNone) out.stopped = plan.stopped;
+    if (plan.placements.empty()) break;
+    for (const Placement& pl : plan.placements) --left[pl.case_type];
+    cases_placed += static_cast<int>(plan.placements.size());
+    out.pallets.push_back(std::move(plan));
+    if (out.stopped != StopReason::kNone) break;
+  }
+  // Over the bound, with the last two pallets' cases filling less than
+  // kMergeFill of one: plan them again together, with twice the budget, and
+  // keep them as one pallet when they all fit.
+  const size_t n = out.pallets.size();
+  double volume = 0;
+  std::vector<int64_t> both(order.case_types.size(), 0);
+  for (size_t k = n >= 2 ? n - 2 : n; k < n; ++k) {
+    for (const Placement& pl : out.pallets[k].placements) {
+      ++both[pl.case_type];
+      volume += static_cast<double>(pl.box.volume());
+    }
+  }
+  const Pallet& pal = order.pallet;
+  const double space = static_cast<double>(pal.length_mm) * pal.width_mm * pal.max_load_height_mm;
+  if (out.stopped == StopReason::kNone && Count(left) == 0 && n >= 2 &&
+      static_cast<int>(n) > out.lower_bound && volume <= kMergeFill * space) {
+    BeamSearchParams more = params;
+    more.search_effort_m = 2 * params.search_effort_m;
+    more.w_global_score = 0;  // every case on it is what counts here
+    Plan merged = plan_pallet(static_cast<int>(n) - 1, both, more);
+    if (merged.stopped == StopReason::kNone &&
+        static_cast<int64_t>(merged.placements.size()) == Count(both)) {
+      out.pallets.pop_back();
+      out.pallets.back() = std::move(merged);
+    }
+  }
+  for (size_t t = 0; t < order.case_types.size(); ++t) {
+    if (left[t] == 0) continue;
+    const std::string reason =
+        out.stopped != StopReason::kNone
+            ? absl::StrCat("planning stopped (", StopReasonName(out.stopped),
+                           ") before a pallet was found")
+            : absl::StrCat("max_pallets (", max_pallets, ") reached");
+    out.unplaced.push_back({order.case_types[t].sku, left[t], reason});
+  }
+  for (Plan& p : out.pallets) p.metrics.boxes_ordered = p.metrics.boxes_stacked;
+  out.runtime_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return out;
+}
+
+}  // namespace palletplan

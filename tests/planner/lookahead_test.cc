@@ -1,0 +1,183 @@
+// The LOOKAHEAD planner: greedy completions and whole plans obey the
+// placement rules (checked from the output alone), blocks and layer patterns
+// fill what they should, the loading order is one the robot can build, and
+// a stopped search still returns a finished stack.
+#include "planner/lookahead_planner.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "planner/lookahead_state.h"
+#include "planner/metrics.h"
+#include "planner/plan_checker.h"
+#include "planner/sequence/loading_sequence.h"
+#include "tests/planner/test_orders.h"
+
+namespace palletplan {
+namespace {
+
+BeamSearchParams Lookahead(int64_t effort_m = 5) {
+  BeamSearchParams p;
+  p.search_effort_m = effort_m;
+  return p;
+}
+
+// Every case stands under the statics rule on what the plan puts under it
+// (its own centre of mass: the loads on it are checked by CheckPlan's load
+// model and the planner's own), inside the pallet, no overlaps, loads within
+// the limits.
+void ExpectValidPlan(const Order& order, const Plan& plan, double margin) {
+  CheckOptions check;
+  check.com_margin_fraction = margin;
+  for (const std::string& e : CheckPlan(order, plan, check)) ADD_FAILURE() << e;
+  for (const Placement& p : plan.placements) {
+    std::vector<Box> contacts;
+    for (const Placement& q : plan.placements)
+      if (q.box.max_z() == p.box.z && FootprintOverlap(p.box, q.box) > 0)
+        contacts.push_back(FootprintIntersection(p.box, q.box));
+    if (p.box.z == 0) contacts = {p.box};
+    EXPECT_TRUE(StandsOn(SupportRule::kStatics, p.box, contacts,
+                         {p.box.x + p.box.size_x / 2.0, p.box.y + p.box.size_y / 2.0}, margin))
+        << "seq " << p.seq;
+  }
+}
+
+TEST(Lookahead, AGreedyCompletionOnlyPutsDownWhatTheRulesAllow) {
+  for (uint64_t seed = 1; seed <= 12; ++seed) {
+    const Order order = testing::RandomOrder(seed);
+    const internal::Problem problem(order, Lookahead());
+    const lookahead::Context ctx(problem);
+    lookahead::State s(ctx);
+    int64_t effort = 0;
+    ASSERT_TRUE(s.Complete(ctx, effort, StopToken{}));
+    EXPECT_TRUE(s.done());
+    EXPECT_GT(effort, 0);
+    // The completed stack as a plan, in placement order.
+    Plan plan;
+    plan.order_id = order.order_id;
+    plan.pallet = order.pallet;
+    std::vector<Box> boxes;
+    int seq = 0;
+    for (const lookahead::PlacedCase& c : s.cases()) {
+      const internal::Orientation& o = problem.orientations[c.orientation];
+      Placement p;
+      p.seq = ++seq;
+      p.case_type = o.type;
+      p.sku = order.case_types[o.type].sku;
+      p.box = c.box;
+      p.up = o.up;
+      p.turned = o.turned;
+      p.weight_g = c.weight_g;
+      plan.placements.push_back(p);
+      boxes.push_back(c.box);
+    }
+    for (size_t t = 0; t < order.case_types.size(); ++t)
+      if (s.remaining()[t] > 0) plan.unplaced.push_back({order.case_types[t].sku, s.remaining()[t], "x"});
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    ExpectValidPlan(order, plan, problem.params.com_margin_fraction);
+    // The state's own account agrees with the boxes.
+    int64_t volume = 0;
+    for (const Box& b : boxes) volume += b.volume();
+    EXPECT_EQ(volume, s.volume());
+    EXPECT_NEAR(ComputeMetrics(boxes, 0).avg_box_support * boxes.size(),
+                static_cast<double>(s.support_count()), 1e-6);
+  }
+}
+
+TEST(Lookahead, PlansPassTheCheckerAndCanBeBuiltByTheRobot) {
+  for (RobotModel robot : {RobotModel::kOneSided, RobotModel::kMultiSided, RobotModel::kTopFront}) {
+    for (uint64_t seed : {3, 7, 11}) {
+      const Order order = testing::RandomOrder(seed);
+      BeamSearchParams p = Lookahead();
+      p.loading_robot = robot;
+      const Plan plan = PlanPallet(order, p);
+      SCOPED_TRACE(std::string(RobotModelName(robot)) + " seed " + std::to_string(seed));
+      ExpectValidPlan(order, plan, p.com_margin_fraction);
+      // seq is a loading order for the robot: each case is free from some
+      // approach when it is put down.
+      std::vector<Box> placed;
+      for (const Placement& pl : plan.placements) {
+        bool free = false;
+        for (ApproachSide a : {ApproachSide::kFrontRight, ApproachSide::kBackRight,
+                               ApproachSide::kFrontLeft, ApproachSide::kBackLeft,
+                               ApproachSide::kFront}) {
+          const bool of_model =
+              robot == RobotModel::kMultiSided ? a != ApproachSide::kFront
+              : robot == RobotModel::kOneSided ? a == ApproachSide::kFrontRight
+                                               : a == ApproachSide::kFront;
+          if (of_model) free |= sequence::IsAccessible(placed, pl.box, a);
+        }
+        EXPECT_TRUE(free) << "seq " << pl.seq;
+        placed.push_back(pl.box);
+      }
+      Plan copy = plan;
+      EXPECT_TRUE(sequence::ApplySequence(copy, robot).ok());
+    }
+  }
+}
+
+TEST(Lookahead, IdenticalCasesFillThePalletInLayerPatterns) {
+  // mpp01: 576 cases of 140 x 130 x 80 on 1040 x 960 x 840. The best layer
+  // holds 54 (a grid holds 49), and 10 layers fit: 540 cases, 93.75 %.
+  const Order order = testing::DataOrder("orders/mpp01.json");
+  BeamSearchParams p = Lookahead(2);
+  p.loading_robot = RobotModel::kOneSided;
+  const Plan plan = PlanPallet(order, p);
+  ExpectValidPlan(order, plan, p.com_margin_fraction);
+  EXPECT_EQ(plan.metrics.boxes_stacked, 540);
+  EXPECT_GE(Utilisation(plan), 0.93);
+  int first_layer = 0;
+  for (const Placement& pl : plan.placements) first_layer += pl.box.z == 0;
+  EXPECT_EQ(first_layer, 54);
+  // One case per move instead: far fewer (the grid and the lowest face).
+  p.blocks = false;
+  EXPECT_LT(PlanPallet(order, p).metrics.boxes_stacked, 540);
+}
+
+TEST(Lookahead, ABlockOfIdenticalCasesFillsASpaceExactly) {
+  // Two pallets' worth would not fit; one pallet's worth, 4 x 2 x 5 of
+  // 300 x 400 x 300 on 1200 x 800 x 1500, goes on whole.
+  testing::OrderMaker m(1200, 800, 1500);
+  m.Add("A", 300, 400, 300, 40, 5);
+  const Order order = m.Build();
+  const Plan plan = PlanPallet(order, Lookahead());
+  EXPECT_EQ(plan.metrics.boxes_stacked, 40);
+  EXPECT_DOUBLE_EQ(Utilisation(plan), 1.0);
+  EXPECT_TRUE(plan.unplaced.empty());
+}
+
+TEST(Lookahead, AStoppedSearchReturnsAFinishedStack) {
+  testing::OrderMaker m(1200, 800, 1500);
+  for (int t = 0; t < 8; ++t)
+    m.Add(std::string(1, 'A' + t), 110 + 30 * t, 90 + 20 * t, 100 + 10 * t, 60);
+  const Order order = m.Build();
+  BeamSearchParams p = Lookahead(1'000'000);
+  // The greedy completion alone, to compare with.
+  BeamSearchParams greedy = Lookahead(0);
+  const Plan first = PlanPallet(order, greedy);
+  StopSource source(std::chrono::steady_clock::now() + std::chrono::milliseconds(500));
+  const Plan plan = PlanPallet(order, p, source.token());
+  EXPECT_EQ(plan.stopped, StopReason::kDeadline);
+  // Finished: the cases left off have the planner's reason, not "stopped".
+  for (const Unplaced& u : plan.unplaced) EXPECT_EQ(u.reason.find("stopped"), std::string::npos);
+  EXPECT_GE(Utilisation(plan), Utilisation(first) - 0.05);
+  ExpectValidPlan(order, plan, p.com_margin_fraction);
+}
+
+TEST(Lookahead, MoreEffortIsNeverWorseAndRepeats) {
+  const Order order = testing::DataOrder("orders/BR1-001.json");
+  const Plan small = PlanPallet(order, Lookahead(5));
+  const Plan large = PlanPallet(order, Lookahead(40));
+  // The larger budget runs the smaller one's widths first, so its best is
+  // at least as good by value; by utilisation within the support trade-off.
+  EXPECT_GE(Utilisation(large) + 0.02, Utilisation(small));
+  const Plan again = PlanPallet(order, Lookahead(5));
+  ASSERT_EQ(again.placements.size(), small.placements.size());
+  for (size_t i = 0; i < small.placements.size(); ++i)
+    EXPECT_EQ(again.placements[i].box, small.placements[i].box);
+}
+
+}  // namespace
+}  // namespace palletplan
