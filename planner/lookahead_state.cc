@@ -233,6 +233,7 @@ void BlockCases(const Context& ctx, const Move& m, std::vector<BlockCase>& out) 
 struct State::Pending {
   std::vector<PlacedCase> cases;
   std::vector<Support> supports;          // of the new cases; indices >= N are new cases
+  std::vector<Point2> polygons;           // of the new cases
   std::vector<std::pair<int32_t, Load>> loads;  // increments on cases already placed
   std::vector<Box> group;
   const std::vector<uint8_t>* internal = nullptr;
@@ -453,6 +454,7 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
   touched.clear();
   p.cases.clear();
   p.supports.clear();
+  p.polygons.clear();
   p.loads.clear();
 
   auto box_of = [&](int32_t k) -> const Box& { return k < n ? cases_[k].box : p.cases[k - n].box; };
@@ -479,8 +481,14 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
       const double m = own + c.carried.g + extra.g + load.g;
       const Point2 com{(own * (c.box.x + c.box.size_x / 2.0) + c.carried.mx + extra.mx + load.mx) / m,
                        (own * (c.box.y + c.box.size_y / 2.0) + c.carried.my + extra.my + load.my) / m};
-      contact_rects(c.box, supports_of(k));
-      if (!StandsOn(below_rule, c.box, rects, com, params.com_margin_fraction)) return false;
+      if (below_rule == SupportRule::kStatics) {
+        const Point2* poly = (pc ? p.polygons.data() : polygons_.data()) + c.polygon_begin;
+        if (!CentreOverPolygon({poly, c.polygon_count}, c.box, com, params.com_margin_fraction))
+          return false;
+      } else {
+        contact_rects(c.box, supports_of(k));
+        if (!StandsOn(below_rule, c.box, rects, com, params.com_margin_fraction)) return false;
+      }
     }
     if (pc) {
       pc->carried.g += load.g, pc->carried.mx += load.mx, pc->carried.my += load.my;
@@ -546,6 +554,12 @@ bool State::Check(const Context& ctx, const std::vector<BlockCase>& block, Pendi
       contact_rects(b, sup);
       ok = StandsOn(rule, b, rects, {b.x + b.size_x / 2.0, b.y + b.size_y / 2.0},
                     params.com_margin_fraction);
+      if (ok && below_rule == SupportRule::kStatics) {
+        const std::vector<Point2> polygon = SupportPolygon(rects);
+        pc.polygon_begin = static_cast<uint32_t>(p.polygons.size());
+        pc.polygon_count = static_cast<uint32_t>(polygon.size());
+        p.polygons.insert(p.polygons.end(), polygon.begin(), polygon.end());
+      }
     }
     if (ok && params.drop_filter) {
       std::vector<Box> placed = boxes_;
@@ -598,10 +612,13 @@ void State::Commit(const Context& ctx, const std::vector<BlockCase>& block, Pend
   }
   if (order_) order_->Insert(boxes_, p.group, *p.internal, p.position);
   const uint32_t offset = static_cast<uint32_t>(supports_.size());
+  const uint32_t polygon_offset = static_cast<uint32_t>(polygons_.size());
   supports_.insert(supports_.end(), p.supports.begin(), p.supports.end());
+  polygons_.insert(polygons_.end(), p.polygons.begin(), p.polygons.end());
   for (size_t k = 0; k < p.cases.size(); ++k) {
     PlacedCase c = p.cases[k];
     c.support_begin += offset;
+    c.polygon_begin += polygon_offset;
     const int32_t index = static_cast<int32_t>(cases_.size());
     const Box& b = c.box;
     surface_.Cover(b.x, b.y, b.max_x(), b.max_y(), b.max_z(), index);

@@ -84,7 +84,9 @@ struct PlacedCase {
   int64_t weight_g = 0;
   double capacity_g = 0;  // load it may still take on top (g); infinity = no limit
   Load carried;           // from the cases above
-  uint32_t support_begin = 0, support_count = 0;  // into supports()
+  uint32_t support_begin = 0, support_count = 0;  // into SupportsOf()
+  // Its support polygon (kStatics, when not full), into the state's pool.
+  uint32_t polygon_begin = 0, polygon_count = 0;
   bool full = false;      // its whole base is in contact
   // Nothing at or under it can fail a check: full support, no load limit,
   // and every supporter opaque (or the deck). Loads stop at opaque cases.
@@ -158,6 +160,7 @@ class State {
   TopSurface surface_;
   std::vector<PlacedCase> cases_;
   std::vector<Support> supports_;
+  std::vector<Point2> polygons_;
   std::vector<Box> boxes_;  // cases_[k].box, for the loading order
   std::vector<int64_t> remaining_;
   std::optional<robot::LoadingOrder> order_;

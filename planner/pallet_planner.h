@@ -78,12 +78,11 @@ enum class SweepChoice {
 
 struct BeamSearchParams {
   Algorithm algorithm = Algorithm::kLookahead;
-  // How a case is judged to stand on what is under it (planner/statics.h);
-  // unset = the algorithm's own: kStatics for LOOKAHEAD, kOppositeEdges for
-  // SCHUSTER (the paper's two opposite edges, and the quadrant rule).
-  std::optional<SupportRule> support_rule;
-
   // ---- LOOKAHEAD ----
+  // How a case is judged to stand on what is under it (planner/statics.h).
+  // SCHUSTER always uses the paper's rule (kOppositeEdges: two opposite edges
+  // of the base and the quadrant rule for the centre of mass).
+  SupportRule support_rule = SupportRule::kStatics;
   // The weight of eq. (1) (stack density + avg box support / support_divisor)
   // in the value of a completed stack, beside the share of the pallet's load
   // space it fills: value = volume / (L x W x H) + w_global_score * eq. (1).

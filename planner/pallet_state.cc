@@ -40,9 +40,8 @@ double DensityVolume(const Problem& problem, const Box& bounds) {
 }  // namespace
 
 Problem::Problem(const Order& o, const BeamSearchParams& p) : order(&o), params(p) {
-  support_rule = p.support_rule.value_or(p.algorithm == Algorithm::kSchuster
-                                             ? SupportRule::kOppositeEdges
-                                             : SupportRule::kStatics);
+  support_rule =
+      p.algorithm == Algorithm::kSchuster ? SupportRule::kOppositeEdges : p.support_rule;
   const Pallet& pal = o.pallet;
   for (int t = 0; t < static_cast<int>(o.case_types.size()); ++t) {
     const CaseType& c = o.case_types[t];
@@ -118,9 +117,8 @@ bool PalletState::CentreOverSupport(const Problem& problem, const Box& box,
   thread_local std::vector<Box> contacts;
   contacts.clear();
   for (const Support& s : supports) contacts.push_back(ContactRect(box, s));
-  const SupportRule rule = problem.support_rule == SupportRule::kStatics ? SupportRule::kStatics
-                                                                         : SupportRule::kQuadrants;
-  return StandsOn(rule, box, contacts, {cx, cy}, problem.params.com_margin_fraction);
+  return StandsOn(SupportRule::kQuadrants, box, contacts, {cx, cy},
+                  problem.params.com_margin_fraction);
 }
 
 bool PalletState::Balanced(const Problem& problem, int32_t k, double cx, double cy) const {
@@ -251,9 +249,7 @@ void PalletState::EvaluateRegion(const Problem& problem, const Orientation& o, i
       }
       if (!load_ok) continue;
       if (contact < p.min_base_support_fraction * base_area) continue;
-      if (problem.support_rule == SupportRule::kOppositeEdges &&
-          !((e_left && e_right) || (e_front && e_back)))
-        continue;  // two opposite edges
+      if (!((e_left && e_right) || (e_front && e_back))) continue;  // two opposite edges
       if (!CentreOverSupport(problem, fp, s.supports, x + o.sx / 2.0, y + o.sy / 2.0)) continue;
 
       // A side at the pallet bounds touches over its whole face.

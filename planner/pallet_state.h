@@ -31,7 +31,8 @@ struct Orientation {
 struct Problem {
   const Order* order = nullptr;
   BeamSearchParams params;
-  // params.support_rule, or the algorithm's own when unset.
+  // The support rule in force: params.support_rule for LOOKAHEAD, the
+  // paper's kOppositeEdges for SCHUSTER.
   SupportRule support_rule = SupportRule::kOppositeEdges;
   std::vector<Orientation> orientations;  // distinct extents per type
   explicit Problem(const Order& o, const BeamSearchParams& p);
@@ -171,9 +172,8 @@ class PalletState {
   // the deck).
   Box ContactRect(const Box& upper, const Support& s) const;
   // Whether `box`, with its centre of mass at (cx, cy) (mm), stands on
-  // `supports` under the params' support rule (the quadrant rule for
-  // kOppositeEdges, whose edge part EvaluateRegion checks on the drop), with
-  // com_margin_fraction as the margin.
+  // `supports` by the quadrant rule (statics.h; the edge part of the paper's
+  // rule EvaluateRegion checks on the drop), com_margin_fraction the margin.
   bool CentreOverSupport(const Problem& problem, const Box& box,
                          const std::vector<Support>& supports, double cx, double cy) const;
   // CentreOverSupport for placed box k (always true on the deck).

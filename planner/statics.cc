@@ -56,7 +56,7 @@ std::vector<Point2> ConvexHull(std::vector<Point2> pts) {
   return hull;
 }
 
-double DepthInside(const std::vector<Point2>& hull, const Point2& p) {
+double DepthInside(std::span<const Point2> hull, const Point2& p) {
   if (hull.size() < 3) return -1;
   double depth = INFINITY;
   for (size_t i = 0; i < hull.size(); ++i) {
@@ -78,6 +78,12 @@ std::vector<Point2> SupportPolygon(std::span<const Box> contacts) {
   return ConvexHull(std::move(corners));
 }
 
+bool CentreOverPolygon(std::span<const Point2> polygon, const Box& box, const Point2& com,
+                       double margin_fraction) {
+  const double margin = margin_fraction * static_cast<double>(std::min(box.size_x, box.size_y));
+  return DepthInside(polygon, com) >= margin - 1e-9;
+}
+
 const char* SupportRuleName(SupportRule r) {
   switch (r) {
     case SupportRule::kStatics: return "STATICS";
@@ -95,8 +101,7 @@ bool StandsOn(SupportRule rule, const Box& box, std::span<const Box> contacts, c
       int64_t area = 0;
       for (const Box& c : contacts) area += c.base_area();
       if (area >= box.base_area()) return true;  // the whole base rests on something
-      const double margin = margin_fraction * static_cast<double>(std::min(box.size_x, box.size_y));
-      return DepthInside(SupportPolygon(contacts), com) >= margin - 1e-9;
+      return CentreOverPolygon(SupportPolygon(contacts), box, com, margin_fraction);
     }
     case SupportRule::kQuadrants:
       return QuadrantsSupported(box, contacts, com, margin_fraction);

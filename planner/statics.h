@@ -10,7 +10,6 @@
 #include <algorithm>
 #include <cstdint>
 #include <functional>
-#include <map>
 #include <span>
 #include <vector>
 
@@ -29,7 +28,7 @@ std::vector<Point2> ConvexHull(std::vector<Point2> pts);
 // Signed distance of `p` from the boundary of the convex polygon `hull`
 // (counter-clockwise): positive inside, negative outside. -1 when the hull
 // has fewer than 3 points (no area: nothing stands on it).
-double DepthInside(const std::vector<Point2>& hull, const Point2& p);
+double DepthInside(std::span<const Point2> hull, const Point2& p);
 
 // The convex hull of the corners of the contact rectangles (footprints;
 // their z is ignored).
@@ -58,6 +57,12 @@ const char* SupportRuleName(SupportRule r);  // "STATICS", "QUADRANTS", "OPPOSIT
 // Empty contacts never stand.
 bool StandsOn(SupportRule rule, const Box& box, std::span<const Box> contacts, const Point2& com,
               double margin_fraction);
+
+// kStatics for a box whose base is not all in contact, given its support
+// polygon (SupportPolygon of the contacts): a planner that checks one box
+// many times keeps the polygon instead of the contacts.
+bool CentreOverPolygon(std::span<const Point2> polygon, const Box& box, const Point2& com,
+                       double margin_fraction);
 
 // What a box stands on: a box (index into the stack) or the deck.
 struct Support {
@@ -88,7 +93,10 @@ struct Load {
 template <typename BoxFn, typename SupportsFn, typename OpaqueFn, typename Fn>
 bool WalkLoad(double weight_g, const Box& footprint, std::span<const Support> supports,
               BoxFn&& box, SupportsFn&& supports_of, OpaqueFn&& opaque, Fn&& fn) {
-  std::map<int32_t, Load, std::greater<>> pending;
+  // Boxes waiting for their load, by ascending index (the highest is taken
+  // next): a flat vector, reused, since a walk reaches few boxes.
+  thread_local std::vector<std::pair<int32_t, Load>> pending;
+  pending.clear();
   auto contact = [&](const Box& upper, const Support& s) {
     return s.index == Support::kDeck ? upper : FootprintIntersection(upper, box(s.index));
   };
@@ -112,7 +120,10 @@ bool WalkLoad(double weight_g, const Box& footprint, std::span<const Support> su
       const double cy = std::clamp(c.y + c.size_y / 2.0 + dy, static_cast<double>(c.y),
                                    static_cast<double>(c.max_y()));
       const double share = g * s.area_mm2 / total;
-      Load& l = pending[s.index];
+      auto it = std::lower_bound(pending.begin(), pending.end(), s.index,
+                                 [](const auto& e, int32_t k) { return e.first < k; });
+      if (it == pending.end() || it->first != s.index) it = pending.insert(it, {s.index, Load{}});
+      Load& l = it->second;
       l.g += share;
       l.mx += share * cx;
       l.my += share * cy;
@@ -121,8 +132,8 @@ bool WalkLoad(double weight_g, const Box& footprint, std::span<const Support> su
   spread(weight_g, footprint.x + footprint.size_x / 2.0, footprint.y + footprint.size_y / 2.0,
          footprint, supports);
   while (!pending.empty()) {
-    auto [k, load] = *pending.begin();
-    pending.erase(pending.begin());
+    const auto [k, load] = pending.back();
+    pending.pop_back();
     if (!fn(k, load)) return false;
     if (load.g <= 0 || opaque(k)) continue;
     const Box& b = box(k);

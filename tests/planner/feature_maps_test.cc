@@ -36,19 +36,12 @@ TEST(WindowMax, MatchesNaiveMaximum) {
   }
 }
 
-class EachSupportRule : public ::testing::TestWithParam<SupportRule> {};
-INSTANTIATE_TEST_SUITE_P(Rules, EachSupportRule,
-                         ::testing::Values(SupportRule::kOppositeEdges, SupportRule::kQuadrants,
-                                           SupportRule::kStatics),
-                         [](const auto& info) { return std::string(SupportRuleName(info.param)); });
-
-TEST_P(EachSupportRule, IncrementalEqualsRecomputedAfterEveryDrop) {
+TEST(FeatureMaps, IncrementalEqualsRecomputedAfterEveryDrop) {
   for (uint64_t seed : {1, 2, 3, 4, 5}) {
     const Order order = testing::RandomOrder(seed);
     for (int res : {10, 7}) {  // 7 mm: boxes cover partial cells
       BeamSearchParams params = testing::Schuster();
       params.resolution_mm = res;
-      params.support_rule = GetParam();
       internal::Problem problem(order, params);
       internal::PalletState state(problem);
       internal::Scratch scratch;
