@@ -18,12 +18,29 @@ find_package(nlohmann_json CONFIG REQUIRED)
 
 add_compile_options(-Wall -Wextra)
 
-# One library target per folder. The planner links neither gRPC nor Bullet.
-foreach(dir planner physics proto server clients bench)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+include(cmake/PalletplanTargets.cmake)
+
+# One library target per folder (docs/LAYOUT.md), lowest layer first. The
+# planner links neither gRPC nor Bullet; app/ knows no proto; only server/
+# and clients/ know gRPC. Every folder is required: a missing dependency
+# stops configure.
+# Test helpers (tests/**/*.h), for the tests and jobs_bench: an include root
+# that holds the tests/ folder only.
+add_library(palletplan_test_headers INTERFACE)
+add_library(palletplan::test_headers ALIAS palletplan_test_headers)
+file(MAKE_DIRECTORY ${PROJECT_BINARY_DIR}/include/tests)
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/tests ${PROJECT_BINARY_DIR}/include/tests/tests SYMBOLIC)
+target_include_directories(palletplan_test_headers INTERFACE ${PROJECT_BINARY_DIR}/include/tests)
+
+add_subdirectory(planner)  # domain: orders, plans, option tables, planners
+add_subdirectory(physics)  # Bullet replay behind plain structs
+add_subdirectory(proto)    # palletplan.v1 messages and stubs
+add_subdirectory(app)      # one use case per operation (no proto)
+add_subdirectory(jobs)     # durable jobs: store and runner (no proto)
+add_subdirectory(api)      # proto <-> domain, files, request checks, option flags
+add_subdirectory(server)   # palletd: gRPC adapters over app/
+add_subdirectory(clients)  # palletctl
+add_subdirectory(bench)    # benchmark programs
 
 if(PALLETPLAN_BUILD_TESTS)
   enable_testing()

@@ -1,14 +1,21 @@
 # Benchmark programs. Each prints its figures; docs/BENCHMARKS.md records them
 # with the command that produced them.
 find_package(CLI11 CONFIG REQUIRED)
+find_package(gRPC CONFIG REQUIRED)
+
+# Truss jobs: the placer + bin replay (also used by palletbench for truss
+# files), and the CSV helpers (bench/csv.h) of every program here.
+palletplan_library(palletplan_bench_lib DIR bench
+  SOURCES truss_run.cc
+  PUBLIC palletplan::truss palletplan::physics
+  PRIVATE absl::str_format)
 
 add_executable(palletbench palletbench.cc)
-target_link_libraries(palletbench PRIVATE palletplan::pipeline palletplan::convert
+target_link_libraries(palletbench PRIVATE palletplan::bench_lib palletplan::app palletplan::api
   palletplan::sequence CLI11::CLI11 absl::str_format)
-target_link_libraries(palletbench PRIVATE palletplan_truss_run)  # truss jobs
 
 add_executable(replay_bench replay_bench.cc)
-target_link_libraries(replay_bench PRIVATE palletplan::physics palletplan::convert)
+target_link_libraries(replay_bench PRIVATE palletplan::physics palletplan::api)
 
 add_executable(sequence_bench sequence_bench.cc)
 target_link_libraries(sequence_bench PRIVATE palletplan::sequence)
@@ -16,26 +23,17 @@ target_link_libraries(sequence_bench PRIVATE palletplan::sequence)
 add_executable(sequence_packability sequence_packability.cc)
 target_link_libraries(sequence_packability PRIVATE palletplan::sequence nlohmann_json::nlohmann_json)
 
-# Service load: concurrent PlanPallet clients against a palletd it starts.
-if(TARGET palletd)
-  find_package(gRPC CONFIG REQUIRED)
-  add_executable(load_bench load_bench.cc)
-  target_link_libraries(load_bench PRIVATE palletplan::convert palletplan::proto gRPC::grpc++
-    CLI11::CLI11)
-  target_compile_definitions(load_bench PRIVATE PALLETD_PATH="$<TARGET_FILE:palletd>")
-  add_dependencies(load_bench palletd)
-endif()
-
-# Truss jobs: the placer + bin replay (also used by palletbench for truss files).
-add_library(palletplan_truss_run STATIC truss_run.cc)
-target_include_directories(palletplan_truss_run PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(palletplan_truss_run PUBLIC palletplan::truss palletplan::physics
-  PRIVATE absl::str_format)
 add_executable(truss_bench truss_bench.cc)
-target_link_libraries(truss_bench PRIVATE palletplan_truss_run CLI11::CLI11)
+target_link_libraries(truss_bench PRIVATE palletplan::bench_lib CLI11::CLI11)
+
+# Service load: concurrent PlanPallet clients against a palletd it starts.
+add_executable(load_bench load_bench.cc)
+target_link_libraries(load_bench PRIVATE palletplan::api palletplan::proto gRPC::grpc++
+  CLI11::CLI11)
+target_compile_definitions(load_bench PRIVATE PALLETD_PATH="$<TARGET_FILE:palletd>")
+add_dependencies(load_bench palletd)
 
 # Durable jobs: submit latency and sustained jobs/s (in-process JobService).
-if(TARGET palletplan_jobs_rpc)
-  add_executable(jobs_bench jobs_bench.cc)
-  target_link_libraries(jobs_bench PRIVATE palletplan::jobs_rpc CLI11::CLI11)
-endif()
+add_executable(jobs_bench jobs_bench.cc)
+target_link_libraries(jobs_bench PRIVATE palletplan::server palletplan::test_headers
+  CLI11::CLI11)

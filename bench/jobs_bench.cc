@@ -26,10 +26,10 @@
 #include "absl/strings/str_cat.h"
 #include "grpcpp/grpcpp.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
-#include "server/jobs/rpc/job_service.h"
-#include "server/jobs/sqlite_job_store.h"
-#include "server/plan_files.h"
-#include "tests/server/jobs/rpc/small_order.h"
+#include "server/job_service.h"
+#include "jobs/sqlite_job_store.h"
+#include "api/plan_files.h"
+#include "tests/server/jobs/small_order.h"
 
 namespace palletplan {
 namespace {

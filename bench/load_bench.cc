@@ -40,7 +40,7 @@
 #include "grpcpp/grpcpp.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "planner/pallet_planner.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 extern char** environ;
 

@@ -1,5 +1,5 @@
 // palletbench: plans order files in-process, the way palletd would, and
-// writes DIR/<name>.plan.json (FORMATS.md plan shape, with the replay report)
+// writes DIR/<name>.plan.json (docs/FORMATS.md plan shape, with the replay report)
 // and DIR/summary.csv:
 //   order, boxes ordered, stacked, density, avg box support, avg face
 //   contacts, seconds, peak RSS, then verdict, replay seconds, checker errors,
@@ -9,13 +9,14 @@
 //   re-planned an UNSTABLE plan; `seconds` and `replay_s` are the returned
 //   plan's) and total_s (the whole pipeline, every attempt).
 // Each order runs in a child process so that its peak RSS is its own.
-// Truss jobs (files with `parts` and `bins`, FORMATS.md) among the inputs go
+// Truss jobs (files with `parts` and `bins`, docs/FORMATS.md) among the inputs go
 // through the truss placer and the bin replay instead (bench/truss_run.h):
 // DIR/<name>.plan.json is the truss plan, the line goes to DIR/truss_summary.csv.
 //
 //   palletbench ORDER.json... --out DIR [planner options]
-// Options that palletctl plan also has carry its names (`--resolution`,
-// `--k-fixed`, ...); the older names (`--resolution-mm`, `--k`, ...) still work.
+// Every option of the option tables is a flag with palletctl's name
+// (`--resolution`, `--k-fixed`, ..., docs/OPTIONS.md); the older names
+// (`--resolution-mm`, `--k`, `--no-transport`, ...) still work.
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -37,10 +38,13 @@
 #include "planner/order.h"
 #include "planner/plan_checker.h"
 #include "planner/status.h"
-#include "planner/sequence/loading_sequence.h"
 #include "planner/truss/truss_json.h"
-#include "server/pipeline.h"
-#include "server/plan_files.h"
+#include "api/option_flags.h"
+#include "app/operations.h"
+#include "app/pipeline.h"
+#include "physics/replay_options.h"
+#include "planner/beam_search_options.h"
+#include "api/plan_files.h"
 
 namespace palletplan {
 namespace {
@@ -58,7 +62,7 @@ absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string&
   limits.max_boxes = 100000;
   ASSIGN_OR_RETURN(const Order order, BuildOrder(raw, limits));
   const auto start = std::chrono::steady_clock::now();
-  ASSIGN_OR_RETURN(const VerifiedPlan result, PlanAndVerify(order, options));
+  ASSIGN_OR_RETURN(const VerifiedPlan result, app::PlanPallet(order, options, StopToken()));
   const double total_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const Plan& plan = result.plan;
@@ -66,14 +70,14 @@ absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string&
   const std::vector<std::string> errors = CheckPlan(order, plan);
   for (const std::string& e : errors) std::cerr << name << ": check: " << e << "\n";
   const std::string out = (std::filesystem::path(out_dir) / (name + ".plan.json")).string();
-  RETURN_IF_ERROR(WritePlanFile(out, plan, report));
+  RETURN_IF_ERROR(WritePlanFile(out, result));
   const PlanMetrics& m = plan.metrics;
   OrderFields f;
   f.head = absl::StrFormat("%d,%d,%.4f,%.3f,%.3f,%.3f", m.boxes_ordered, m.boxes_stacked,
                            m.stack_density, m.avg_box_support, m.avg_face_contacts, m.runtime_s);
   f.tail = absl::StrFormat("%s,%.3f,%d,%d,%s,%.4f,%d,%.3f", physics::VerdictName(report.verdict),
                            report.wall_s, errors.size(), plan.best_k,
-                           plan.robot_packable ? "yes" : "no", Utilisation(plan), plan.attempts,
+                           plan.robot_packable ? "yes" : "no", Utilisation(plan), result.attempts.size(),
                            total_s);
   return f;
 }
@@ -121,72 +125,30 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::string out_dir;
   PipelineOptions options;
-  BeamSearchParams& b = options.beam;
-  std::string robot = "one-sided";
-  bool no_verify = false, no_transport = false;
-  app.add_option("orders", files, "order files (FORMATS.md pallet order JSON)")->required();
+  app.add_option("orders", files, "order files (docs/FORMATS.md pallet order JSON)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
-  // A number option, its default shown in --help.
-  auto number = [&app](const char* names, auto& value, const char* help) {
-    app.add_option(names, value, help)->capture_default_str();
-  };
-  number("--k-max", b.k_max, "largest k of the sweep");
-  number("--k-step", b.k_step, "step of the sweep");
-  number("--k-fixed,--k", b.k_fixed, "run only this k (no sweep)");
-  number("--resolution,--resolution-mm", b.resolution_mm, "grid cell size, mm");
-  number("--height-tolerance,--height-tolerance-mm", b.height_tolerance_mm,
-         "heights within this count as one level, mm");
-  number("--threads", b.threads, "sweep threads (0 = all cores)");
-  number("--com-margin", b.com_margin_fraction,
-         "statics margin past the centre of mass, fraction of a side");
-  number("--w-base-supports", b.w_base_supports, "weight of the base-supports criterion");
-  number("--w-sides-supported,--w-sides", b.w_sides_supported,
-         "weight of the sides-supported criterion");
-  number("--w-surface-support,--w-surface", b.w_surface_support,
-         "weight of the surface-support criterion");
-  number("--w-base-height", b.w_base_height, "weight of the base-height criterion");
-  number("--w-volume", b.w_volume, "weight of the volume criterion");
-  number("--base-support-min-fraction", b.base_support_min_fraction,
-         "share of the base a box below must carry to count as a support");
-  number("--min-base-support", b.min_base_support_fraction, "minimum supported share of a base");
-  number("--w-density", b.w_density, "weight of stack density in the global score");
-  number("--support-divisor", b.support_divisor, "divisor of avg box support in the global score");
-  const std::map<std::string, DensityBounds> kBounds = {{"stack", DensityBounds::kStack},
-                                                        {"pallet", DensityBounds::kPallet}};
-  app.add_option("--density-bounds", b.density_bounds,
-                 "what the global score's density is measured against: stack (default) or pallet")
-      ->transform(CLI::CheckedTransformer(kBounds, CLI::ignore_case));
-  const std::map<std::string, LocalCandidates> kCandidates = {
-      {"per-state", LocalCandidates::kPerState}, {"per-map", LocalCandidates::kPerMap}};
-  app.add_option("--local-candidates", b.local_candidates,
-                 "children of a state: the k_local best drops of all maps (per-state, default) "
-                 "or k_local per map (per-map)")
-      ->transform(CLI::CheckedTransformer(kCandidates, CLI::ignore_case));
-  const std::map<std::string, SweepChoice> kChoices = {{"score", SweepChoice::kGlobalScore},
-                                                       {"volume", SweepChoice::kVolume}};
-  app.add_option("--sweep-choice", b.sweep_choice,
-                 "run of the k sweep returned: score (best GlobalScore, default) or volume")
-      ->transform(CLI::CheckedTransformer(kChoices, CLI::ignore_case));
-  app.add_option("--robot", robot, "one-sided, multi-sided or top-front (any case, - or _)")
-      ->capture_default_str();
-  app.add_flag("--robot-constraint", options.robot_constraint,
-               "robot-packability as a hard constraint on drops");
-  app.add_flag("--no-verify", no_verify, "skip the physics replay");
-  app.add_flag("--no-transport-test,--no-transport", no_transport,
-               "skip the transport test of the replay");
-  bool no_replan = false;
-  app.add_flag("--no-replan-unstable", no_replan,
-               "return an UNSTABLE plan as it is (no re-plan with stricter statics)");
+  // Every option of the tables (docs/OPTIONS.md), with palletctl's names and
+  // the older palletbench spellings; --threads too (a server setting there).
+  OptionFlags<BeamSearchParams> beam_flags;
+  OptionFlags<PipelineOptions> pipeline_flags;
+  OptionFlags<physics::ReplayParams> replay_flags;
+  beam_flags.Add(&app, BeamSearchOptions(), "Planner options", {}, /*bench_aliases=*/true,
+                 /*api_only=*/false);
+  pipeline_flags.Add(&app, PipelineOptionTable(), "Pipeline options", {}, true);
+  replay_flags.Add(&app, physics::ReplayOptions(), "Replay options", {}, true);
   CLI11_PARSE(app, argc, argv);
-  absl::StatusOr<RobotModel> model = sequence::ParseRobotModel(robot);
-  if (!model.ok()) {
-    std::cerr << model.status() << "\n";
-    return 2;
+  beam_flags.ApplyTo(&options.beam);
+  pipeline_flags.ApplyTo(&options);
+  replay_flags.ApplyTo(&options.replay);
+  for (const absl::Status& s :
+       {ValidateOptions(BeamSearchOptions(), options.beam, "--"),
+        ValidateOptions(PipelineOptionTable(), options, "--"),
+        ValidateOptions(physics::ReplayOptions(), options.replay, "--")}) {
+    if (!s.ok()) {
+      std::cerr << s.message() << "\n";
+      return 2;
+    }
   }
-  options.robot = *model;
-  options.verify = !no_verify;
-  options.replay.transport_test = !no_transport;
-  if (no_replan) options.unstable_retries.clear();
   std::filesystem::create_directories(out_dir);
   std::ofstream csv(std::filesystem::path(out_dir) / "summary.csv");
   const std::string header =

@@ -7,7 +7,7 @@
 //       generated pallets: column grids and interlocked (brick) stacks of
 //       50 and 600 boxes, and a case under a 20 kg box at three mass ratios
 //   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]
-//       plan files in the FORMATS.md shape; masses from the order's items
+//       plan files in the docs/FORMATS.md shape; masses from the order's items
 //       (by sku), or from a placement's "weight_kg" when it has one.
 //
 // --depth D sets ReplayParams::settle_support_depth (-1 = all the way down).
@@ -28,7 +28,7 @@
 
 #include "physics/replay.h"
 #include "planner/plan.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace {
 

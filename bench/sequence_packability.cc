@@ -6,7 +6,7 @@
 //
 // --max-exact: FilterOptions::max_exact_boxes of the filter (default its default).
 //
-// Per order (FORMATS.md pallet order JSON), plans it three times in-process
+// Per order (docs/FORMATS.md pallet order JSON), plans it three times in-process
 // (no replay): constraint off, then on for ONE_SIDED and for MULTI_SIDED
 // (RobotPackableFilter as BeamSearchParams::drop_filter). For the
 // unconstrained plan it reports whether Sequence() finds a one-sided and a

@@ -4,7 +4,7 @@
 //
 // Prints one CSV line per file (bench/truss_run.h) with the median of N runs'
 // times (plan, replay, total incl. reading the file); with --out writes
-// DIR/<name>.plan.json (FORMATS.md truss plan) and DIR/truss_summary.csv.
+// DIR/<name>.plan.json (docs/FORMATS.md truss plan) and DIR/truss_summary.csv.
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   int repeat = 5;
   bool no_verify = false;
   physics::TrussReplayParams replay;
-  app.add_option("jobs", files, "truss job files (FORMATS.md)")->required();
+  app.add_option("jobs", files, "truss job files (docs/FORMATS.md)")->required();
   app.add_option("--repeat", repeat, "runs per file; times are the median")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
       plan << truss::TrussPlanToJson(r.job, r.plan) << "\n";
     }
     for (const truss::TrussBin& b : r.plan.bins) {
-      if (!no_verify && b.verification.verdict != "STABLE") {
-        std::cerr << r.name << ": bin of " << b.truss_id << " " << b.verification.verdict << ": "
+      if (!no_verify && b.verification.verdict != Verdict::kStable) {
+        std::cerr << r.name << ": bin of " << b.truss_id << " " << VerdictName(b.verification.verdict) << ": "
                   << b.verification.reason << " (first moved: " << b.verification.first_moved_part
                   << ", max " << b.verification.max_displacement_mm << " mm, "
                   << b.verification.max_rotation_deg << " deg)\n";

@@ -48,7 +48,7 @@ absl::StatusOr<TrussRun> RunTrussJobFile(const std::string& path, bool verify,
     run.in_buffer += p.status == truss::PartStatus::kInBuffer;
     run.not_placed += p.status == truss::PartStatus::kNotPlaced;
   }
-  for (const truss::TrussBin& b : run.plan.bins) run.stable_bins += b.verification.verdict == "STABLE";
+  for (const truss::TrussBin& b : run.plan.bins) run.stable_bins += b.verification.verdict == Verdict::kStable;
   return run;
 }
 
@@ -71,7 +71,7 @@ std::string TrussCsvLine(const TrussRun& r) {
                              100 * m.overall_packing_density);
     };
     bins += absl::StrFormat("%s%s:%s|%s:%s", i ? " " : "", b.truss_id, side(b.left),
-                            side(b.right), b.verification.verdict);
+                            side(b.right), VerdictName(b.verification.verdict));
   }
   line += CsvField(bins);
   return line;

@@ -2,10 +2,6 @@
 #   palletplan::palletctl_lib  shared pieces of the subcommands (exit codes,
 #                              channel, planner flags, summaries, health stubs)
 #   palletctl                  the executable: main.cc + every *_command.cc
-if(NOT TARGET palletplan::convert OR NOT TARGET palletplan::proto)
-  message(STATUS "palletctl: skipped until server/ defines palletplan::convert")
-  return()
-endif()
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
@@ -31,18 +27,17 @@ set_source_files_properties(
   ${PALLETCTL_HEALTH_OUT}/health.pb.cc ${PALLETCTL_HEALTH_OUT}/health.grpc.pb.cc
   PROPERTIES COMPILE_OPTIONS -w)
 
-add_library(palletctl_lib
-  palletctl/common.cc
-  palletctl/plan_flags.cc
-  palletctl/summary.cc
-  ${PALLETCTL_HEALTH_OUT}/health.pb.cc
-  ${PALLETCTL_HEALTH_OUT}/health.grpc.pb.cc
-)
-add_library(palletplan::palletctl_lib ALIAS palletctl_lib)
-target_include_directories(palletctl_lib PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(palletctl_lib PUBLIC
-  palletplan::proto palletplan::convert gRPC::grpc++ protobuf::libprotobuf
-  CLI11::CLI11 nlohmann_json::nlohmann_json absl::status)
+palletplan_library(palletplan_palletctl_lib DIR clients/palletctl
+  SOURCES
+    palletctl/common.cc
+    palletctl/plan_flags.cc
+    palletctl/summary.cc
+    ${PALLETCTL_HEALTH_OUT}/health.pb.cc
+    ${PALLETCTL_HEALTH_OUT}/health.grpc.pb.cc
+  PUBLIC palletplan::proto palletplan::api gRPC::grpc++ protobuf::libprotobuf
+    CLI11::CLI11 nlohmann_json::nlohmann_json absl::status)
+# The generated grpc/health/v1 stubs.
+target_include_directories(palletplan_palletctl_lib PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 
 # Every subcommand is one file named *_command.cc (registered in main.cc).
 file(GLOB PALLETCTL_COMMAND_SOURCES CONFIGURE_DEPENDS

@@ -1,10 +1,17 @@
 // Physics replay on Bullet 3.24 (single precision). The settings are those of
-// NOTES-DEPENDENCIES.md that gave right verdicts: friction sqrt(mu) per body,
+// docs/DEPENDENCIES.md ("Bullet") that gave right verdicts: friction sqrt(mu) per body,
 // friction anchors, fixed step 1/240 s (1/480 s above 2 m), 20 solver
 // iterations, two friction directions, no sleeping, restitution 0, rolling
 // and spinning friction 0, a static box as the deck, one fresh world per
 // run. Bullet objects are owned by World (RAII) and nothing else.
+//
+// Over 600 lines because it is the one file that includes Bullet: the world,
+// the build, the settles, the transport test and the pre-checks share the
+// World owner and its bodies; splitting it would spread Bullet types over
+// several files (physics/ keeps Bullet behind its own types).
 #include "physics/replay.h"
+
+#include "physics/replay_options.h"
 
 #include <algorithm>
 #include <chrono>
@@ -24,15 +31,6 @@
 #include "planner/status.h"
 
 namespace palletplan::physics {
-
-const char* VerdictName(Verdict v) {
-  switch (v) {
-    case Verdict::kNotRun: return "NOT_RUN";
-    case Verdict::kStable: return "STABLE";
-    case Verdict::kUnstable: return "UNSTABLE";
-  }
-  return "NOT_RUN";
-}
 
 namespace {
 
@@ -962,41 +960,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
 }  // namespace
 
 absl::Status ValidateParams(const ReplayParams& p) {
-  std::vector<std::string> problems;
-  auto check = [&](const char* name, double v, double lo, double hi, bool lo_open) {
-    if (!std::isfinite(v) || v < lo || v > hi || (lo_open && v == lo)) {
-      problems.push_back(absl::StrFormat("params.%s: must be finite and in %s%g, %g], got %g",
-                                         name, lo_open ? "(" : "[", lo, hi, v));
-    }
-  };
-  check("friction", p.friction, 0, 10, false);
-  check("time_step_s", p.time_step_s, 0, 0.05, false);
-  check("solver_iterations", p.solver_iterations, 1, 1000, false);
-  check("heavy_load_ratio", p.heavy_load_ratio, 0, 1e9, true);
-  check("heavy_load_solver_iterations", p.heavy_load_solver_iterations, 1, 1000, false);
-  check("heavy_load_time_step_s", p.heavy_load_time_step_s, 0, 0.05, true);
-  check("settle_per_box_s", p.settle_per_box_s, 0, 60, false);
-  check("final_settle_s", p.final_settle_s, 0, 600, false);
-  check("settle_min_per_box_s", p.settle_min_per_box_s, 0, 60, false);
-  check("final_settle_min_s", p.final_settle_min_s, 0, 600, false);
-  check("rest_linear_mm_s", p.rest_linear_mm_s, 0, 1e6, true);
-  check("rest_angular_deg_s", p.rest_angular_deg_s, 0, 1e6, true);
-  check("rest_steps", p.rest_steps, 1, 100000, false);
-  check("final_rest_steps", p.final_rest_steps, 1, 100000, false);
-  check("settle_support_depth", p.settle_support_depth, -1, 1000000, false);
-  check("max_displacement_mm", p.max_displacement_mm, 0, 1e6, true);
-  check("max_rotation_deg", p.max_rotation_deg, 0, 180, true);
-  check("runaway_speed_m_s", p.runaway_speed_m_s, 0, 1e6, true);
-  check("support_gap_mm", p.support_gap_mm, 0, 1000, false);
-  check("side_clearance_mm", p.side_clearance_mm, 0, 5, false);
-  if (p.transport_test) {
-    check("transport_max_g", p.transport_max_g, 0, 10, true);
-    check("transport_step_g", p.transport_step_g, 0, 10, true);
-    check("transport_hold_s", p.transport_hold_s, 0, 60, true);
-    check("transport_min_hold_s", p.transport_min_hold_s, 0, 60, false);
-  }
-  if (problems.empty()) return absl::OkStatus();
-  return absl::InvalidArgumentError(absl::StrJoin(problems, "; "));
+  return ValidateOptions(ReplayOptions(), p, "params.");
 }
 
 absl::StatusOr<StabilityReport> ReplayScene(const Scene& scene, const ReplayParams& params,

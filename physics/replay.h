@@ -1,8 +1,8 @@
 // Physics verification: replay a plan in a fresh headless Bullet world, the
 // way a robot builds it, and judge it by what the simulation measures.
 //
-// Contract (issue 3): one world per call, created and torn down inside the
-// call; fixed time step; deterministic (same input -> bit-identical report).
+// Contract: one world per call, created and torn down inside the call; fixed
+// time step; deterministic (same input -> bit-identical report).
 // Bullet never appears in this header: callers see plain structs.
 //
 // Thread safety: Replay() is reentrant; concurrent calls share no state of
@@ -21,9 +21,12 @@
 #include "planner/geometry.h"
 #include "planner/plan.h"
 #include "planner/stop_token.h"
+#include "planner/verdict.h"
 
 namespace palletplan::physics {
 
+// Every field's range, unit and help is in the option table
+// (physics/replay_options.h, docs/OPTIONS.md); ValidateParams checks them.
 struct ReplayParams {
   // Contact friction coefficient between two bodies (box-box, box-deck);
   // each body gets sqrt(mu) since Bullet multiplies the two.
@@ -31,18 +34,12 @@ struct ReplayParams {
   // Fixed step in seconds; 0 = automatic (1/240 s, 1/480 s above 2 m).
   double time_step_s = 0;
   int solver_iterations = 20;
-  // Bullet's sequential-impulse solver converges badly at large mass ratios:
-  // with 20 iterations a 17 g case under 69.5 kg (set-s2 rnd04) is squeezed
-  // into a 2 degree tilt. When some box carries more than heavy_load_ratio
-  // times its own mass (by the planned geometry: each box's weight and load
-  // shared equally among the boxes it stands on), the whole replay uses
-  // heavy_load_solver_iterations instead of solver_iterations, and (when
-  // time_step_s is automatic) a step of at most heavy_load_time_step_s: at
-  // 1/240 s and 60 iterations set-s2 rnd04's 9-11 g sticks and plates under
-  // tens of kg still tilted past 2 degrees; at 1/480 s they stay below 1.
-  // Why 15: at 20 iterations a case under a box 20 times its mass already
-  // slides early in the transport test (0.40 g where statics say 0.45 g
-  // holds), at 10 times it does not (docs/BENCHMARKS.md, "Known limits").
+  // Heavy loads: when some box carries more than heavy_load_ratio times its
+  // own mass (by the planned geometry: each box's weight and load shared
+  // equally among the boxes it stands on), the whole replay uses
+  // heavy_load_solver_iterations instead of solver_iterations and (when
+  // time_step_s is automatic) a step of at most heavy_load_time_step_s.
+  // Why these values: docs/PHYSICS-INVESTIGATION.md, "Replay parameters".
   double heavy_load_ratio = 15;
   int heavy_load_solver_iterations = 60;
   double heavy_load_time_step_s = 1.0 / 480;
@@ -61,22 +58,15 @@ struct ReplayParams {
   double rest_linear_mm_s = 2.0;
   double rest_angular_deg_s = 0.5;
   int rest_steps = 6;
-  // The rest window of the final settle (everything dynamic). Longer: in a
-  // whole load some box's contacts always jitter above the rest speeds over
-  // 6 steps, so with rest_steps the final settle ran its full final_settle_s
-  // on most mixed pallets; over 48 steps (0.2 s at 1/240 s) the jitter
-  // averages out while a box creeping or tipping at the rest speeds still
-  // keeps the settle going. The verdict thresholds are the same.
+  // The rest window of the final settle (everything dynamic), steps; longer
+  // than rest_steps (docs/PHYSICS-INVESTIGATION.md, "Replay parameters").
   int final_rest_steps = 48;
   // In the final settle a box also counts as at rest over a window in which
   // it came no farther from its planned pose (displacement or rotation) than
   // it had already been, by more than the window's rest motion: it jitters
-  // inside the reach it already had. Free-standing columns rock by 1-3 mm
-  // per window for as long as they are simulated (Bullet's solver; columns-600
-  // and set-s2 rnd03 ran the whole final_settle_s with a few hundred boxes
-  // "moving" in every window), while a box that creeps or tips goes farther
-  // each window and keeps the settle going. The verdict thresholds are the
-  // same. false = at rest only below the rest speeds.
+  // inside the reach it already had, while a box that creeps or tips goes
+  // farther each window. The verdict thresholds are the same. false = at
+  // rest only below the rest speeds (docs/PHYSICS-INVESTIGATION.md).
   bool jitter_is_rest = true;
   // Build speed-up: while box k settles, only box k, the boxes that carry it
   // (from the planned geometry, settle_support_depth levels down) and boxes
@@ -100,8 +90,8 @@ struct ReplayParams {
   double support_gap_mm = 2.0;
   // Each dynamic box is simulated this much narrower in x and in y (half on
   // either side; its height is exact), so that neighbours planned exactly
-  // side by side do not touch: such contacts carry no load but make Bullet's
-  // solver jitter. It moves a support edge by a quarter of a millimetre.
+  // side by side do not touch (such contacts carry no load but make the
+  // solver jitter). It moves a support edge by a quarter of a millimetre.
   double side_clearance_mm = 0.5;
   // Verdict thresholds: a box that moved more than this, or turned more than
   // this, has moved; the load is UNSTABLE.
@@ -133,8 +123,9 @@ struct ReplayParams {
 // must be finite and >= 0, got nan") or OK.
 absl::Status ValidateParams(const ReplayParams& params);
 
-enum class Verdict { kNotRun, kStable, kUnstable };
-const char* VerdictName(Verdict v);  // "NOT_RUN", "STABLE", "UNSTABLE"
+// The domain's verdict (planner/verdict.h), under its physics name.
+using palletplan::Verdict;
+using palletplan::VerdictName;
 
 struct BoxMotion {
   int index = 0;            // index in the input order (plan placement / body)

@@ -47,7 +47,7 @@ absl::StatusOr<StabilityReport> ReplayTrussBin(const truss::TrussJob& job,
 
 truss::BinVerification ToBinVerification(const StabilityReport& r) {
   truss::BinVerification v;
-  v.verdict = VerdictName(r.verdict);
+  v.verdict = r.verdict;
   v.reason = r.reason;
   for (const BoxMotion& m : r.boxes) {
     v.max_displacement_mm = std::max(v.max_displacement_mm, m.displacement_mm);

@@ -1,22 +1,19 @@
-# The planner library: domain types, pallet beam search, metrics, checker.
-# It links neither gRPC nor Bullet.
-add_library(palletplan_planner
-  order.cc
-  feature_maps.cc
-  pallet_state.cc
-  pallet_planner.cc
-  metrics.cc
-  plan_checker.cc
-)
-add_library(palletplan::planner ALIAS palletplan_planner)
-target_include_directories(palletplan_planner PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(palletplan_planner PUBLIC absl::status absl::statusor Threads::Threads)
+# The planner library: domain types, option tables, pallet beam search,
+# metrics, checker. It links neither gRPC nor Bullet.
+palletplan_library(palletplan_planner DIR planner
+  SOURCES
+    order.cc
+    feature_maps.cc
+    pallet_state.cc
+    pallet_planner.cc
+    beam_search_options.cc
+    option_table.cc
+    metrics.cc
+    plan_checker.cc
+  PUBLIC absl::status absl::statusor Threads::Threads)
 
-foreach(dir truss sequence)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
-  endif()
-endforeach()
+add_subdirectory(truss)
+add_subdirectory(sequence)
 
 # The window maxima of the drop maps are the planner's hot loop: let the
 # compiler vectorise them whatever the build type.

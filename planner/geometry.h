@@ -1,6 +1,6 @@
 // Axis-aligned boxes in integer millimetres, the geometry every module shares.
 //
-// Frame (see FORMATS.md): origin at a corner of the pallet deck's top face,
+// Frame (see docs/FORMATS.md): origin at a corner of the pallet deck's top face,
 // x along the pallet length, y along its width, z up.
 #pragma once
 

@@ -45,12 +45,8 @@ int64_t Order::total_boxes() const {
 }
 
 const char* SideName(Side s) {
-  switch (s) {
-    case Side::kLength: return "LENGTH";
-    case Side::kWidth: return "WIDTH";
-    case Side::kHeight: return "HEIGHT";
-  }
-  return "HEIGHT";
+  static constexpr const char* kNames[] = {"LENGTH", "WIDTH", "HEIGHT"};
+  return kNames[static_cast<int>(s)];
 }
 
 UprightSize SizeWithUp(const CaseType& c, Side up) {

@@ -14,7 +14,7 @@
 
 namespace palletplan {
 
-// The item's own sides (FORMATS.md `allowed_up`): which one may point up.
+// The item's own sides (docs/FORMATS.md `allowed_up`): which one may point up.
 enum class Side { kLength = 0, kWidth = 1, kHeight = 2 };
 
 // ---- Raw input, as received (proto / JSON converted 1:1) ----

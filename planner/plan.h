@@ -36,24 +36,14 @@ enum class ApproachSide {
 };
 
 inline const char* RobotModelName(RobotModel m) {
-  switch (m) {
-    case RobotModel::kOneSided: return "ONE_SIDED";
-    case RobotModel::kMultiSided: return "MULTI_SIDED";
-    case RobotModel::kTopFront: return "TOP_FRONT";
-  }
-  return "ONE_SIDED";
+  static constexpr const char* kNames[] = {"ONE_SIDED", "MULTI_SIDED", "TOP_FRONT"};
+  return kNames[static_cast<int>(m)];
 }
 
 inline const char* ApproachSideName(ApproachSide a) {
-  switch (a) {
-    case ApproachSide::kUnknown: return "UNKNOWN";
-    case ApproachSide::kFrontRight: return "FRONT_RIGHT";
-    case ApproachSide::kFrontLeft: return "FRONT_LEFT";
-    case ApproachSide::kBackRight: return "BACK_RIGHT";
-    case ApproachSide::kBackLeft: return "BACK_LEFT";
-    case ApproachSide::kFront: return "FRONT";
-  }
-  return "UNKNOWN";
+  static constexpr const char* kNames[] = {"UNKNOWN",   "FRONT_RIGHT", "FRONT_LEFT",
+                                           "BACK_RIGHT", "BACK_LEFT",   "FRONT"};
+  return kNames[static_cast<int>(a)];
 }
 
 struct Placement {
@@ -102,11 +92,8 @@ struct Plan {
   // seq is the planner's gravity order.
   bool robot_packable = false;
   std::string sequence_note;
-  // Set by the verifying pipeline (server/pipeline.h): plans made for this
-  // answer (1, more when the replay safety net re-planned an UNSTABLE plan;
-  // 0 = not verified), and one line on them when there were several.
-  int attempts = 0;
-  std::string retry_note;
+  // The attempts of the verifying pipeline are in VerifiedPlan
+  // (app/pipeline.h), not here: a plan is what the planner made.
 };
 
 }  // namespace palletplan

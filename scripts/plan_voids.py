@@ -3,7 +3,7 @@
 
     scripts/plan_voids.py PLAN.json [PLAN.json ...]
 
-For each plan file (the FORMATS.md plan shape), over the pallet's footprint
+For each plan file (the docs/FORMATS.md plan shape), over the pallet's footprint
 up to the stack's highest top, on a 10 mm grid of the top view: the share of
 that volume that is empty above the top surface (the height map), and the
 share that is holes under it (under the surface, not inside a box).

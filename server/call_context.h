@@ -1,16 +1,19 @@
 // What a handler needs to know about the call it serves, behind an interface
-// so handlers can be tested with a fake; GrpcCallContext is the real one.
+// so handlers can be tested with a fake; UnaryCall (unary_call.h) is the real
+// one on gRPC's callback API.
 //
-// Thread safety: IsCancelled() and deadline() may be called from any thread
-// while the call is open.
+// Thread safety: every method may be called from any thread while the call
+// is open.
 #pragma once
 
 #include <chrono>
 #include <optional>
+#include <string>
 
 #include "absl/status/status.h"
 #include "grpcpp/server_context.h"
 #include "grpcpp/support/status.h"
+#include "planner/stop_token.h"
 
 namespace palletplan {
 
@@ -18,28 +21,22 @@ class CallContext {
  public:
   using Clock = std::chrono::steady_clock;
   virtual ~CallContext() = default;
-  // True once the client cancelled or the deadline passed.
-  virtual bool IsCancelled() const = 0;
+  // Stops when the client cancels (gRPC's OnCancel), at the call's deadline
+  // (StopReason::kDeadline) or when the server shuts down. The work of the
+  // call polls it (planner, replay: within 100 ms).
+  virtual StopToken stop() const = 0;
   // The call's deadline on the steady clock; nullopt = none.
   virtual std::optional<Clock::time_point> deadline() const = 0;
   // The client's address, for logs ("" when unknown).
   virtual std::string peer() const { return ""; }
 };
 
-// REQUIRES: `context` outlives this object.
-class GrpcCallContext : public CallContext {
- public:
-  explicit GrpcCallContext(grpc::ServerContext* context);
-  bool IsCancelled() const override;
-  std::optional<Clock::time_point> deadline() const override { return deadline_; }
-  std::string peer() const override;
+// The call's deadline on the steady clock (gRPC reports "none" as a time far
+// in the future).
+std::optional<CallContext::Clock::time_point> SteadyDeadline(
+    const grpc::ServerContextBase& context);
 
- private:
-  grpc::ServerContext* context_;
-  std::optional<Clock::time_point> deadline_;
-};
-
-// absl::Status -> grpc::Status, same code and message.
+// absl::Status -> grpc::Status, same code and message: the one converter.
 grpc::Status ToGrpcStatus(const absl::Status& status);
 
 }  // namespace palletplan

@@ -12,7 +12,7 @@
 #include <pthread.h>
 
 #include "CLI/CLI.hpp"
-#include "server/jobs/rpc/job_flags.h"
+#include "server/job_flags.h"
 #include "server/server.h"
 #include "server/server_options.h"
 #include "spdlog/sinks/stdout_color_sinks.h"
@@ -24,34 +24,25 @@ int main(int argc, char** argv) {
   int grace_ms = static_cast<int>(options.grace_period.count());
   app.add_option("--listen", options.listen, "host:port to listen on; port 0 picks a free one")
       ->capture_default_str();
-  app.add_option("--workers", options.workers, "worker threads running plans")
-      ->capture_default_str()
-      ->check(CLI::Range(1, 256));
-  app.add_option("--max-concurrent-plans", options.max_concurrent_plans,
-                 "plans admitted at once, running or waiting (0 = --workers)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--queue-wait-ms", options.queue_wait_ms,
-                 "how long a call waits for a plan slot before RESOURCE_EXHAUSTED")
-      ->capture_default_str()
-      ->check(CLI::Range(0, 600000));
-  app.add_option("--plan-threads", options.plan_threads,
-                 "threads of one plan's k sweep (0 = cores / workers)")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--max-boxes", options.max_boxes, "most boxes per order / plan")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-case-types", options.max_case_types, "most items per order")
-      ->capture_default_str()
-      ->check(CLI::PositiveNumber);
-  app.add_option("--max-message-bytes", options.max_message_bytes,
-                 "largest request accepted, bytes")
-      ->capture_default_str()
-      ->check(CLI::Range(1024, 1 << 30));
-  app.add_option("--grace-ms", grace_ms, "on SIGTERM, time running calls get to finish, ms")
-      ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+  using palletplan::AddNumberFlag;
+  AddNumberFlag(app, "--workers", options.workers, "worker threads running plans",
+                CLI::Range(1, 256));
+  AddNumberFlag(app, "--max-concurrent-plans", options.max_concurrent_plans,
+                "plans admitted at once, running or waiting (0 = --workers)",
+                CLI::NonNegativeNumber);
+  AddNumberFlag(app, "--queue-wait-ms", options.queue_wait_ms,
+                "how long a call waits for a plan slot before RESOURCE_EXHAUSTED",
+                CLI::Range(0, 600000));
+  AddNumberFlag(app, "--plan-threads", options.plan_threads,
+                "threads of one plan's k sweep (0 = cores / workers)", CLI::NonNegativeNumber);
+  AddNumberFlag(app, "--max-boxes", options.max_boxes, "most boxes per order / plan",
+                CLI::PositiveNumber);
+  AddNumberFlag(app, "--max-case-types", options.max_case_types, "most items per order",
+                CLI::PositiveNumber);
+  AddNumberFlag(app, "--max-message-bytes", options.max_message_bytes,
+                "largest request accepted, bytes", CLI::Range(1024, 1 << 30));
+  AddNumberFlag(app, "--grace-ms", grace_ms, "on SIGTERM, time running calls get to finish, ms",
+                CLI::NonNegativeNumber);
   palletplan::jobs::AddJobFlags(app, &options.jobs);
   app.add_option("--log-level", options.log_level,
                  "trace, debug, info, warn, error, critical, off")

@@ -9,7 +9,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "planner/status.h"
-#include "server/address.h"
+#include "api/address.h"
 #include "spdlog/spdlog.h"
 
 namespace palletplan {

@@ -6,9 +6,9 @@
 #include <cstdint>
 #include <string>
 
-#include "planner/order.h"
-#include "server/jobs/rpc/job_service_options.h"
-#include "server/pipeline.h"
+#include "app/operation.h"
+#include "app/pipeline.h"
+#include "jobs/job_service_options.h"
 
 namespace palletplan {
 
@@ -44,11 +44,14 @@ struct ServerOptions {
   // Durable jobs (palletplan.v1.JobService): store, job workers, limits.
   jobs::JobServiceOptions jobs;
 
-  // The limits BuildOrder applies, from the fields above.
-  OrderLimits order_limits() const {
-    OrderLimits l;
-    l.max_boxes = max_boxes;
-    l.max_case_types = max_case_types;
+  // The limits of one request, from the fields above (max_boxes also bounds
+  // a plan's placements and a truss job's parts), for every door alike.
+  app::Limits limits() const {
+    app::Limits l;
+    l.order.max_boxes = max_boxes;
+    l.order.max_case_types = max_case_types;
+    l.max_plan_boxes = max_boxes;
+    l.max_truss_parts = max_boxes;
     return l;
   }
 };

@@ -13,6 +13,7 @@ namespace palletplan {
 struct ServiceEnv {
   ServerOptions options;
   WorkerPool* pool = nullptr;
+  app::Limits limits() const { return options.limits(); }
 };
 
 // The fields of the one structured log line per request; a handler fills
@@ -24,9 +25,11 @@ struct RequestLog {
   double density = -1;     // stack density
   std::string verdict;     // replay verdict name
   std::string stopped;     // planner stop reason when stopped early
+  std::string fields;      // more " key=value" pairs (the job RPCs'), printed as they are
 };
 
-// Prints the line: "rpc=<rpc> status=<CODE> ms=<ms> order_id=... boxes=..."
+// Prints the one log line format of every RPC of palletd:
+// "rpc=<rpc> status=<CODE> ms=<ms> [order_id=...] [boxes=...] ... [fields] peer=..."
 // (info for OK, warn otherwise, with the error message).
 void LogRequest(const char* rpc, const RequestLog& log, int code, const std::string& message,
                 double ms, const std::string& peer);

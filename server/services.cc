@@ -1,12 +1,62 @@
 #include "server/services.h"
 
+#include "palletplan/v1/pallet.grpc.pb.h"
+#include "palletplan/v1/sequence.grpc.pb.h"
+#include "palletplan/v1/truss.grpc.pb.h"
 #include "planner/status.h"
-#include "server/jobs/rpc/register_job_service.h"
-#include "server/pallet_service.h"
-#include "server/sequence_plan_handler.h"
-#include "server/truss_plan_handler.h"
+#include "server/handlers.h"
+#include "server/register_job_service.h"
+#include "server/unary_call.h"
 
 namespace palletplan {
+namespace {
+
+// A service of gRPC's callback API over the immutable environment: its
+// methods are one line each, Serve(...) of their handler (handlers.h).
+template <typename Base>
+class EnvService : public Base {
+ public:
+  // REQUIRES: `env` outlives the service.
+  explicit EnvService(const ServiceEnv* env) : env_(env) {}
+  EnvService(const EnvService&) = delete;
+  EnvService& operator=(const EnvService&) = delete;
+
+ protected:
+  const ServiceEnv& env() const { return *env_; }
+
+ private:
+  const ServiceEnv* env_;
+};
+
+// One callback method: Serve(...) of the handler named Handle<Method>.
+#define PALLETPLAN_UNARY_METHOD(Method, Request, Response)                                   \
+  grpc::ServerUnaryReactor* Method(grpc::CallbackServerContext* context,                   \
+                                   const Request* request, Response* response) override {  \
+    return Serve(#Method, env(), context, request, response, Handle##Method);              \
+  }
+
+class PalletService final : public EnvService<v1::PalletService::CallbackService> {
+ public:
+  using EnvService::EnvService;
+  PALLETPLAN_UNARY_METHOD(PlanPallet, v1::PlanPalletRequest, v1::PlanPalletResponse)
+  PALLETPLAN_UNARY_METHOD(VerifyPlan, v1::VerifyPlanRequest, v1::VerifyPlanResponse)
+};
+
+class SequenceService final : public EnvService<v1::SequenceService::CallbackService> {
+ public:
+  using EnvService::EnvService;
+  PALLETPLAN_UNARY_METHOD(SequencePlan, v1::SequencePlanRequest, v1::SequencePlanResponse)
+};
+
+class TrussService final : public EnvService<v1::TrussService::CallbackService> {
+ public:
+  using EnvService::EnvService;
+  PALLETPLAN_UNARY_METHOD(PlanTruss, v1::PlanTrussRequest, v1::PlanTrussResponse)
+};
+
+#undef PALLETPLAN_UNARY_METHOD
+
+}  // namespace
 
 absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) {
   // palletplan.v1.PalletService: PlanPallet, VerifyPlan.
@@ -22,7 +72,7 @@ absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) 
   // plan from anywhere, Pienkosz).
   registry->Add(std::make_unique<SequenceService>(env), "palletplan.v1.SequenceService");
 
-  // Other services of palletplan.v1 go here, one block each.
+  // Other services of palletplan.v1 go here: a class above and one block.
 
   return absl::OkStatus();
 }

@@ -3,7 +3,7 @@
 #include <chrono>
 #include <iostream>
 
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 
@@ -141,5 +141,14 @@ int ReadAnyPlanFile(const GlobalOptions& global, const std::string& path, v1::Pl
 }
 
 void PrintJson(const nlohmann::json& value) { std::cout << value.dump(2) << std::endl; }
+
+int WriteOutputFile(const GlobalOptions& global, const std::string& path,
+                    const google::protobuf::Message& message, const std::string& what) {
+  if (path.empty()) return kOk;
+  if (absl::Status written = WriteJsonFile(path, message); !written.ok()) {
+    return ReportLocalError(global, "cannot write " + what, written, kError);
+  }
+  return kOk;
+}
 
 }  // namespace palletplan::palletctl

@@ -5,6 +5,7 @@
 // line in main.cc (see the comment at kCommands there).
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -94,5 +95,70 @@ std::string StatusCodeName(grpc::StatusCode code);
 
 // Prints `value` on stdout as one JSON document.
 void PrintJson(const nlohmann::json& value);
+
+// One unary call to palletd: a `Stub` on the global channel, the global
+// deadline (or `default_deadline_s`), the call timed. `rc` is kOk, or the
+// exit code of the error after reporting it (`rpc` names the call).
+template <typename Response>
+struct Called {
+  int rc = kOk;
+  Response response;
+  double seconds = 0;
+};
+template <typename Stub, typename Request, typename Response>
+Called<Response> CallPalletd(const GlobalOptions& global, const char* rpc,
+                             double default_deadline_s,
+                             grpc::Status (Stub::*method)(grpc::ClientContext*, const Request&,
+                                                          Response*),
+                             const Request& request) {
+  Stub stub(MakeChannel(global));
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(default_deadline_s));
+  Called<Response> out;
+  const auto start = std::chrono::steady_clock::now();
+  const grpc::Status status = (stub.*method)(&context, request, &out.response);
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!status.ok()) out.rc = ReportRpcError(global, rpc, status);
+  return out;
+}
+
+// Writes `message` as JSON to `path` unless the path is empty. Returns kOk
+// or kError after reporting "cannot write <what>".
+int WriteOutputFile(const GlobalOptions& global, const std::string& path,
+                    const google::protobuf::Message& message, const std::string& what = "plan");
+
+// Most subcommands read one input file (a required positional) and write
+// one -o output file; their Args derive from FileArgs.
+struct FileArgs {
+  std::string input;
+  std::string output;
+};
+
+// Such a subcommand's name, help and the help of its two files.
+struct FileCommandText {
+  const char* name;
+  const char* help;
+  const char* input_name;  // the positional's name in --help
+  const char* input_help;
+  const char* output_help;
+};
+
+// The sub-app of `text` with its two files bound, and the Args it fills.
+// Bind() then makes the Command that runs `run`.
+template <typename Args>
+std::pair<CLI::App*, std::shared_ptr<Args>> FileCommand(CLI::App& root,
+                                                        const FileCommandText& text) {
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = root.add_subcommand(text.name, text.help);
+  sub->add_option(text.input_name, args->input, text.input_help)->required();
+  sub->add_option("-o,--output", args->output, text.output_help);
+  return {sub, args};
+}
+
+template <typename Args>
+Command Bind(CLI::App* sub, const GlobalOptions& global, std::shared_ptr<Args> args,
+             int (*run)(const GlobalOptions&, const Args&)) {
+  return {sub, [&global, args, run] { return run(global, *args); }};
+}
 
 }  // namespace palletplan::palletctl

@@ -3,7 +3,7 @@
 //   palletctl submit ORDER.json [--wait] [-o PLAN.json] [--key K] [planner flags]
 //       prints the job id alone on its first line; with --wait then follows
 //       the job (a progress bar on a terminal, plain lines otherwise) and, on
-//       success, writes the plan to -o. A truss job file (FORMATS.md: "bins"
+//       success, writes the plan to -o. A truss job file (docs/FORMATS.md: "bins"
 //       and "parts") is submitted as a truss job.
 //   palletctl status JOB_ID          prints the state name (QUEUED, RUNNING,
 //                                    SUCCEEDED, FAILED, CANCELLED)
@@ -34,7 +34,7 @@
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
@@ -122,11 +122,11 @@ class ProgressPrinter {
 // Follows `job_id` to its end; returns the final event in *last.
 grpc::Status Follow(const GlobalOptions& global, const std::string& job_id, bool print,
                     v1::JobEvent* last) {
+  v1::WatchJobRequest request;
+  request.set_job_id(job_id);
   auto stub = Stub(global);
   grpc::ClientContext context;
   SetDeadline(context, global.DeadlineOr(kDefaultWatchDeadlineS));
-  v1::WatchJobRequest request;
-  request.set_job_id(job_id);
   std::unique_ptr<grpc::ClientReader<v1::JobEvent>> reader = stub->WatchJob(&context, request);
   ProgressPrinter printer(isatty(STDOUT_FILENO) == 1 && !global.json);
   v1::JobEvent event;
@@ -223,12 +223,12 @@ int WriteResult(const GlobalOptions& global, const v1::Job& job, const std::stri
 
 grpc::Status GetJob(const GlobalOptions& global, const std::string& id, bool with_result,
                     v1::Job* job) {
-  auto stub = Stub(global);
-  grpc::ClientContext context;
-  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
   v1::GetJobRequest request;
   request.set_job_id(id);
   request.set_include_result(with_result);
+  auto stub = Stub(global);
+  grpc::ClientContext context;
+  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
   return stub->GetJob(&context, request, job);
 }
 
@@ -258,18 +258,23 @@ bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobE
 
 // ---------------------------------------------------------------- submit
 
-struct SubmitArgs {
-  std::string path;
+struct SubmitArgs : FileArgs {
   bool wait = false;
-  std::string plan_path;
   std::string key;
   std::string client;
   PlanFlags flags;
 };
 
+constexpr FileCommandText kSubmitText = {
+    "submit",
+    "Submit a pallet order (or truss job) as a durable job; prints the job id alone on the first "
+    "line.",
+    "ORDER", "order file (PlanPalletRequest JSON) or truss job file",
+    "with --wait: write the plan here"};
+
 absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
-  std::ifstream in(args.path);
-  if (!in) return absl::NotFoundError(args.path + ": cannot open");
+  std::ifstream in(args.input);
+  if (!in) return absl::NotFoundError(args.input + ": cannot open");
   std::stringstream text;
   text << in.rdbuf();
   const nlohmann::json j = nlohmann::json::parse(text.str(), nullptr, false);
@@ -280,7 +285,7 @@ absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
     job.mutable_truss()->set_job_json(text.str());
     return job;
   }
-  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.path);
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.input);
   if (!order.ok()) return order.status();
   args.flags.ApplyTo(order->mutable_options());
   *job.mutable_pallet() = *std::move(order);
@@ -317,9 +322,9 @@ int RunSubmit(const GlobalOptions& global, const SubmitArgs& args) {
   std::string verdict;
   int code = kOk;
   if (!FollowAndJudge(global, id, &last, &done, &verdict, &code)) return code;
-  if (last.state() == v1::JOB_SUCCEEDED && !args.plan_path.empty()) {
+  if (last.state() == v1::JOB_SUCCEEDED && !args.output.empty()) {
     // A plan that cannot be written outranks its verdict.
-    if (const int written = WriteResult(global, done, args.plan_path); written != kOk) {
+    if (const int written = WriteResult(global, done, args.output); written != kOk) {
       code = written;
     }
   }
@@ -329,7 +334,7 @@ int RunSubmit(const GlobalOptions& global, const SubmitArgs& args) {
                {"state", StateName(last.state())},
                {"final", JobJson(last)},
                {"verdict", verdict},
-               {"plan_file", args.plan_path},
+               {"plan_file", args.output},
                {"exit_code", code}});
   }
   return code;
@@ -472,44 +477,37 @@ int RunList(const GlobalOptions& global, const ListArgs& args) {
   return kOk;
 }
 
+// A subcommand that takes one JOB_ID and runs `run` on it.
+Command JobIdCommand(CLI::App& root, const GlobalOptions& global, const char* name,
+                     const char* help, int (*run)(const GlobalOptions&, const std::string&)) {
+  auto id = std::make_shared<std::string>();
+  CLI::App* sub = root.add_subcommand(name, help);
+  sub->add_option("JOB_ID", *id, "job id")->required();
+  return {sub, [&global, id, run] { return run(global, *id); }};
+}
+
 }  // namespace
 
 Command RegisterSubmitCommand(CLI::App& root, const GlobalOptions& global) {
-  auto args = std::make_shared<SubmitArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "submit",
-      "Submit a pallet order (or truss job) as a durable job; prints the job id alone on the "
-      "first line.");
-  sub->add_option("ORDER", args->path, "order file (PlanPalletRequest JSON) or truss job file")
-      ->required();
+  auto [sub, args] = FileCommand<SubmitArgs>(root, kSubmitText);
   sub->add_flag("--wait", args->wait, "follow the job until it ends (a progress bar on a terminal)");
-  sub->add_option("-o,--output", args->plan_path, "with --wait: write the plan here");
   sub->add_option("--key", args->key,
                   "idempotency key: resubmitting the same order with it returns the same job");
   sub->add_option("--client", args->client, "client id (default: your address)");
   args->flags.AddTo(sub);
-  return {sub, [&global, args] { return RunSubmit(global, *args); }};
+  return Bind(sub, global, args, RunSubmit);
 }
 
 Command RegisterStatusCommand(CLI::App& root, const GlobalOptions& global) {
-  auto id = std::make_shared<std::string>();
-  CLI::App* sub = root.add_subcommand("status", "Print a job's state name.");
-  sub->add_option("JOB_ID", *id, "job id")->required();
-  return {sub, [&global, id] { return RunStatus(global, *id); }};
+  return JobIdCommand(root, global, "status", "Print a job's state name.", RunStatus);
 }
 
 Command RegisterWatchCommand(CLI::App& root, const GlobalOptions& global) {
-  auto id = std::make_shared<std::string>();
-  CLI::App* sub = root.add_subcommand("watch", "Follow a job's progress until it ends.");
-  sub->add_option("JOB_ID", *id, "job id")->required();
-  return {sub, [&global, id] { return RunWatch(global, *id); }};
+  return JobIdCommand(root, global, "watch", "Follow a job's progress until it ends.", RunWatch);
 }
 
 Command RegisterCancelCommand(CLI::App& root, const GlobalOptions& global) {
-  auto id = std::make_shared<std::string>();
-  CLI::App* sub = root.add_subcommand("cancel", "Cancel a queued or running job.");
-  sub->add_option("JOB_ID", *id, "job id")->required();
-  return {sub, [&global, id] { return RunCancel(global, *id); }};
+  return JobIdCommand(root, global, "cancel", "Cancel a queued or running job.", RunCancel);
 }
 
 Command RegisterResultCommand(CLI::App& root, const GlobalOptions& global) {
@@ -531,7 +529,7 @@ Command RegisterListCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--limit", args->limit, "most jobs shown")
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
-  return {sub, [&global, args] { return RunList(global, *args); }};
+  return Bind(sub, global, args, RunList);
 }
 
 }  // namespace palletplan::palletctl

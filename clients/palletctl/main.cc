@@ -13,7 +13,7 @@
 
 #include "CLI/CLI.hpp"
 #include "clients/palletctl/common.h"
-#include "server/address.h"
+#include "api/address.h"
 
 namespace palletplan::palletctl {
 
@@ -27,7 +27,7 @@ namespace palletplan::palletctl {
 //      which calls root.add_subcommand(...), binds its flags and returns
 //      {sub, run} where run() returns an ExitCode (common.h). Use
 //      MakeChannel/SetDeadline/ReportRpcError from common.h, the file helpers
-//      of server/plan_files.h, and honour global.json.
+//      of api/plan_files.h, and honour global.json.
 //   2. add ONE line to the PALLETCTL_COMMANDS list below: X(<Name>)
 // Order of the list = order in --help.
 #define PALLETCTL_COMMANDS(X) \
@@ -59,7 +59,7 @@ int Main(int argc, char** argv) {
   CLI::App app{
       "palletctl: plan pallets and verify plans with a palletd server.\n"
       "Files are the canonical protobuf JSON of the palletplan.v1 messages "
-      "(see FORMATS.md and proto/palletplan/v1/*.proto)."};
+      "(see docs/FORMATS.md and proto/palletplan/v1/*.proto)."};
   app.footer(kExitCodeHelp);
   // Global options may also be given after the subcommand name.
   app.fallthrough();

@@ -11,52 +11,48 @@
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
 
-namespace v1 = palletplan::v1;
-
 constexpr double kDefaultDeadlineS = 600;
 
-struct PlanArgs {
-  std::string order_path;
-  std::string plan_path;
+struct PlanArgs : FileArgs {
   PlanFlags flags;
 };
 
+constexpr FileCommandText kText = {
+    "plan",
+    "Plan a pallet: send ORDER.json (a PlanPalletRequest: order_id, pallet, items, options) to "
+    "PlanPallet, write the plan to -o, print a summary. Exit 0 when the plan is STABLE.",
+    "order", "order file (JSON)",
+    "plan file to write (a palletplan.v1.Plan in JSON); none = not written"};
+
+
 int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
-  absl::StatusOr<v1::PlanPalletRequest> request = ReadPlanRequestFile(args.order_path);
+  absl::StatusOr<v1::PlanPalletRequest> request = ReadPlanRequestFile(args.input);
   if (!request.ok()) {
     return ReportLocalError(global, "cannot read order", request.status(), kInvalidInput);
   }
   args.flags.ApplyTo(request->mutable_options());
 
-  auto stub = v1::PalletService::NewStub(MakeChannel(global));
-  grpc::ClientContext context;
-  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
-  v1::PlanPalletResponse response;
-  const auto start = std::chrono::steady_clock::now();
-  const grpc::Status status = stub->PlanPallet(&context, *request, &response);
-  const double call_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!status.ok()) return ReportRpcError(global, "PlanPallet", status);
+  const auto called = CallPalletd(global, "PlanPallet", kDefaultDeadlineS,
+                                  &v1::PalletService::Stub::PlanPallet, *request);
+  if (called.rc != kOk) return called.rc;
+  const v1::PlanPalletResponse& response = called.response;
+  const double call_s = called.seconds;
 
-  if (!args.plan_path.empty()) {
-    if (absl::Status written = WriteJsonFile(args.plan_path, response.plan()); !written.ok()) {
-      return ReportLocalError(global, "cannot write plan", written, kError);
-    }
-  }
+  if (const int rc = WriteOutputFile(global, args.output, response.plan()); rc != kOk) return rc;
   const ExitCode code = ExitCodeForPlan(response.plan());
   if (global.json) {
     nlohmann::json out = PlanSummaryJson(response.plan(), call_s);
-    out["plan_file"] = args.plan_path;
+    out["plan_file"] = args.output;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintPlanSummary(std::cout, response.plan(), call_s);
-    if (!args.plan_path.empty()) std::cout << "plan file:      " << args.plan_path << "\n";
+    if (!args.output.empty()) std::cout << "plan file:      " << args.output << "\n";
   }
   return code;
 }
@@ -64,17 +60,9 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
 }  // namespace
 
 Command RegisterPlanCommand(CLI::App& root, const GlobalOptions& global) {
-  auto args = std::make_shared<PlanArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "plan",
-      "Plan a pallet: send ORDER.json (a PlanPalletRequest: order_id, pallet, items, "
-      "options) to PlanPallet, write the plan to -o, print a summary. Exit 0 when the "
-      "plan is STABLE.");
-  sub->add_option("order", args->order_path, "order file (JSON)")->required();
-  sub->add_option("-o,--output", args->plan_path,
-                  "plan file to write (a palletplan.v1.Plan in JSON); none = not written");
+  auto [sub, args] = FileCommand<PlanArgs>(root, kText);
   args->flags.AddTo(sub);
-  return {sub, [&global, args] { return RunPlan(global, *args); }};
+  return Bind(sub, global, args, RunPlan);
 }
 
 }  // namespace palletplan::palletctl

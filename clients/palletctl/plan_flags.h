@@ -1,19 +1,20 @@
-// Planner options as palletctl flags: one flag per field of
-// palletplan.v1.PlanOptions (and its ReplayOptions), named after the field
-// (`k_max` -> `--k-max`; units and suffixes dropped: `resolution_mm` ->
-// `--resolution`, `com_margin_fraction` -> `--com-margin`, `robot_model` ->
-// `--robot`). Enum flags take their names in any case, `_` for `-`. A flag given on the command line overrides the
-// value in the order file's `options`; a flag not given leaves it alone.
-// No range checks here: palletd validates and names the field.
+// Planner options as palletctl flags: one flag per row of the option tables
+// (planner/beam_search_options.h, app/pipeline.h, physics/replay_options.h)
+// that the API carries, made by api/option_flags.h: `--k-max`, `--com-margin`,
+// `--robot`, `--verify/--no-verify`, ... (docs/OPTIONS.md lists them). A flag
+// given on the command line overrides the value in the order file's
+// `options`; a flag not given leaves it alone. No range checks here: palletd
+// validates and names the field.
 //
 // Used by `palletctl plan`; `submit` (jobs) can reuse it as is.
 #pragma once
 
-#include <functional>
-#include <vector>
-
 #include "CLI/CLI.hpp"
+#include "api/option_flags.h"
+#include "app/pipeline.h"
 #include "palletplan/v1/pallet.pb.h"
+#include "physics/replay.h"
+#include "planner/pallet_planner.h"
 
 namespace palletplan::palletctl {
 
@@ -31,10 +32,9 @@ class PlanFlags {
   void ApplyReplayTo(palletplan::v1::ReplayOptions* replay) const;
 
  private:
-  using Applier = std::function<void(palletplan::v1::PlanOptions*)>;
-  using ReplayApplier = std::function<void(palletplan::v1::ReplayOptions*)>;
-  std::vector<Applier> appliers_;
-  std::vector<ReplayApplier> replay_appliers_;
+  OptionFlags<BeamSearchParams> beam_;
+  OptionFlags<PipelineOptions> pipeline_;
+  OptionFlags<physics::ReplayParams> replay_;
 };
 
 }  // namespace palletplan::palletctl

@@ -14,20 +14,24 @@
 
 #include "clients/palletctl/common.h"
 #include "palletplan/v1/sequence.grpc.pb.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
 
-namespace v1 = palletplan::v1;
-
 constexpr double kDefaultDeadlineS = 60;
 
-struct SequenceArgs {
-  std::string plan_path;
-  std::string out_path;
+struct SequenceArgs : FileArgs {
   std::string robot = "ONE_SIDED";
 };
+
+constexpr FileCommandText kText = {
+    "sequence",
+    "Find a robot loading order for PLAN.json (from any planner; placements are enough): the "
+    "order and approach side per box, or the boxes that block one another. Exit 0 when "
+    "robot-packable, 4 when not.",
+    "plan", "plan file (JSON)", "write the plan in loading order (seq, approach) to this file"};
+
 
 // "one-sided", "ONE_SIDED", "ROBOT_ONE_SIDED" -> ROBOT_ONE_SIDED.
 bool ParseRobot(std::string name, v1::RobotModel* model) {
@@ -46,32 +50,24 @@ int RunSequence(const GlobalOptions& global, const SequenceArgs& args) {
                             kUsage);
   }
   request.set_robot_model(robot);
-  if (const int read = ReadAnyPlanFile(global, args.plan_path, request.mutable_plan()); read != kOk) {
+  if (const int read = ReadAnyPlanFile(global, args.input, request.mutable_plan()); read != kOk) {
     return read;
   }
 
-  auto stub = v1::SequenceService::NewStub(MakeChannel(global));
-  grpc::ClientContext context;
-  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
-  v1::SequencePlanResponse response;
-  const auto start = std::chrono::steady_clock::now();
-  const grpc::Status status = stub->SequencePlan(&context, request, &response);
-  const double call_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!status.ok()) return ReportRpcError(global, "SequencePlan", status);
+  const auto called = CallPalletd(global, "SequencePlan", kDefaultDeadlineS,
+                                  &v1::SequenceService::Stub::SequencePlan, request);
+  if (called.rc != kOk) return called.rc;
+  const v1::SequencePlanResponse& response = called.response;
+  const double call_s = called.seconds;
 
-  if (!args.out_path.empty()) {
-    if (absl::Status written = WriteJsonFile(args.out_path, response.plan()); !written.ok()) {
-      return ReportLocalError(global, "cannot write plan", written, kError);
-    }
-  }
+  if (const int rc = WriteOutputFile(global, args.output, response.plan()); rc != kOk) return rc;
   const v1::Plan& plan = response.plan();
   const ExitCode code = response.robot_packable() ? kOk : kNotStable;
   std::map<std::string, int> sides;
   for (const v1::Placement& p : plan.placements()) ++sides[v1::ApproachSide_Name(p.approach())];
   if (global.json) {
     nlohmann::json out;
-    out["plan_file"] = args.plan_path;
+    out["plan_file"] = args.input;
     out["robot_model"] = v1::RobotModel_Name(robot);
     out["robot_packable"] = response.robot_packable();
     out["boxes"] = plan.placements_size();
@@ -91,14 +87,14 @@ int RunSequence(const GlobalOptions& global, const SequenceArgs& args) {
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else if (response.robot_packable()) {
-    std::cout << args.plan_path << ": robot-packable for " << v1::RobotModel_Name(robot) << ", "
+    std::cout << args.input << ": robot-packable for " << v1::RobotModel_Name(robot) << ", "
               << plan.placements_size() << " boxes in loading order (seq 1.." << plan.placements_size()
               << ")\n  approach:";
     for (const auto& [side, count] : sides) std::cout << " " << side << " " << count;
-    std::cout << "\n  call " << call_s << " s" << (args.out_path.empty() ? "" : ", written to ")
-              << args.out_path << "\n";
+    std::cout << "\n  call " << call_s << " s" << (args.output.empty() ? "" : ", written to ")
+              << args.output << "\n";
   } else {
-    std::cout << args.plan_path << ": NOT robot-packable for " << v1::RobotModel_Name(robot) << " ("
+    std::cout << args.input << ": NOT robot-packable for " << v1::RobotModel_Name(robot) << " ("
               << response.blocked_seq_size() << " of " << plan.placements_size()
               << " boxes block one another)\n  " << plan.sequence_note() << "\n";
   }
@@ -108,20 +104,12 @@ int RunSequence(const GlobalOptions& global, const SequenceArgs& args) {
 }  // namespace
 
 Command RegisterSequenceCommand(CLI::App& root, const GlobalOptions& global) {
-  auto args = std::make_shared<SequenceArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "sequence",
-      "Find a robot loading order for PLAN.json (from any planner; placements are enough): "
-      "the order and approach side per box, or the boxes that block one another. Exit 0 "
-      "when robot-packable, 4 when not.");
-  sub->add_option("plan", args->plan_path, "plan file (JSON)")->required();
+  auto [sub, args] = FileCommand<SequenceArgs>(root, kText);
   sub->add_option("--robot", args->robot,
                   "robot model: ONE_SIDED (top, front, right free), MULTI_SIDED (any side), "
                   "TOP_FRONT (top and front, may insert between boxes)")
       ->capture_default_str();
-  sub->add_option("-o,--output", args->out_path,
-                  "write the plan in loading order (seq, approach) to this file");
-  return {sub, [&global, args] { return RunSequence(global, *args); }};
+  return Bind(sub, global, args, RunSequence);
 }
 
 }  // namespace palletplan::palletctl

@@ -1,5 +1,5 @@
 // palletctl truss JOB.json [-o PLAN.json] [--skip-replay] [--web-order ...]
-// [--buffer-capacity N]: sends a truss job (a saw file: FORMATS.md truss job,
+// [--buffer-capacity N]: sends a truss job (a saw file: docs/FORMATS.md truss job,
 // the canonical JSON of palletplan.v1.PlanTrussRequest) to PlanTruss, writes
 // the returned plan (a palletplan.v1.TrussPlan file) and prints per bin the
 // parts placed, the §4.2 metrics and the replay verdict.
@@ -14,22 +14,26 @@
 
 #include "clients/palletctl/common.h"
 #include "palletplan/v1/truss.grpc.pb.h"
-#include "server/plan_files.h"
+#include "api/option_flags.h"
+#include "api/plan_files.h"
+#include "planner/truss/truss_options.h"
 
 namespace palletplan::palletctl {
 namespace {
 
-namespace v1 = palletplan::v1;
-
 constexpr double kDefaultDeadlineS = 120;
 
-struct TrussArgs {
-  std::string job_path;
-  std::string plan_path;
+struct TrussArgs : FileArgs {
   bool skip_replay = false;
-  std::string web_order;  // "", STACK_FIRST, FLOOR_FIRST
-  int buffer_capacity = -1;
+  OptionFlags<truss::TrussParams> options;  // the truss option table's flags
 };
+
+constexpr FileCommandText kText = {
+    "truss",
+    "Sort the parts of a truss job (saw file, docs/FORMATS.md) into bins with palletd's truss "
+    "placer (Azam) and replay every bin. Exit 0 when every bin is STABLE.",
+    "job", "truss job file (JSON)", "write the truss plan to this file"};
+
 
 std::string Pct(double f) {
   char buf[32];
@@ -39,35 +43,22 @@ std::string Pct(double f) {
 
 int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
   v1::PlanTrussRequest request;
-  if (absl::Status read = ReadJsonFile(args.job_path, &request); !read.ok()) {
+  if (absl::Status read = ReadJsonFile(args.input, &request); !read.ok()) {
     return ReportLocalError(global, "cannot read truss job", read, kInvalidInput);
   }
   if (args.skip_replay) request.mutable_options()->set_skip_replay(true);
-  if (args.web_order == "STACK_FIRST") {
-    request.mutable_options()->set_web_order(v1::WEB_STACK_FIRST);
-  } else if (args.web_order == "FLOOR_FIRST") {
-    request.mutable_options()->set_web_order(v1::WEB_FLOOR_FIRST);
-  }
-  if (args.buffer_capacity >= 0) {
-    request.mutable_options()->set_buffer_capacity(args.buffer_capacity);
+  if (absl::Status s = args.options.ApplyTo(request.mutable_options()); !s.ok()) {
+    return ReportLocalError(global, "truss options", s, kError);
   }
 
-  auto stub = v1::TrussService::NewStub(MakeChannel(global));
-  grpc::ClientContext context;
-  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
-  v1::PlanTrussResponse response;
-  const auto start = std::chrono::steady_clock::now();
-  const grpc::Status status = stub->PlanTruss(&context, request, &response);
-  const double call_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!status.ok()) return ReportRpcError(global, "PlanTruss", status);
+  const auto called = CallPalletd(global, "PlanTruss", kDefaultDeadlineS,
+                                  &v1::TrussService::Stub::PlanTruss, request);
+  if (called.rc != kOk) return called.rc;
+  const v1::PlanTrussResponse& response = called.response;
+  const double call_s = called.seconds;
   const v1::TrussPlan& plan = response.plan();
 
-  if (!args.plan_path.empty()) {
-    if (absl::Status written = WriteJsonFile(args.plan_path, plan); !written.ok()) {
-      return ReportLocalError(global, "cannot write plan", written, kError);
-    }
-  }
+  if (const int rc = WriteOutputFile(global, args.output, plan); rc != kOk) return rc;
   int in_bin = 0, in_buffer = 0, not_placed = 0;
   for (const v1::TrussPartPlacement& p : plan.parts()) {
     in_bin += p.status() == v1::IN_BIN;
@@ -85,7 +76,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
     nlohmann::json out = {{"job_id", plan.job_id()},      {"parts", plan.parts_size()},
                           {"in_bin", in_bin},             {"in_buffer", in_buffer},
                           {"not_placed", not_placed},     {"call_s", call_s},
-                          {"plan_file", args.plan_path},  {"exit_code", static_cast<int>(code)}};
+                          {"plan_file", args.output},  {"exit_code", static_cast<int>(code)}};
     nlohmann::json bins = nlohmann::json::array();
     for (const v1::TrussBin& b : plan.bins()) {
       bins.push_back({{"truss_id", b.truss_id()},
@@ -130,20 +121,10 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
 }  // namespace
 
 Command RegisterTrussCommand(CLI::App& root, const GlobalOptions& global) {
-  auto args = std::make_shared<TrussArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "truss",
-      "Sort the parts of a truss job (saw file, FORMATS.md) into bins with palletd's truss "
-      "placer (Azam) and replay every bin. Exit 0 when every bin is STABLE.");
-  sub->add_option("job", args->job_path, "truss job file (JSON)")->required();
-  sub->add_option("-o,--output", args->plan_path, "write the truss plan to this file");
+  auto [sub, args] = FileCommand<TrussArgs>(root, kText);
   sub->add_flag("--skip-replay", args->skip_replay, "no physics replay of the bins");
-  sub->add_option("--web-order", args->web_order, "STACK_FIRST (thesis, default) or FLOOR_FIRST")
-      ->check(CLI::IsMember({"STACK_FIRST", "FLOOR_FIRST"}));
-  sub->add_option("--buffer-capacity", args->buffer_capacity,
-                  "buffer bin size in parts (0 = unlimited)")
-      ->check(NonNegative());
-  return {sub, [&global, args] { return RunTruss(global, *args); }};
+  args->options.Add(sub, truss::TrussOptions(), "Truss options");
+  return Bind(sub, global, args, RunTruss);
 }
 
 }  // namespace palletplan::palletctl

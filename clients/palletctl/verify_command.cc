@@ -12,25 +12,28 @@
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
 
-namespace v1 = palletplan::v1;
-
 constexpr double kDefaultDeadlineS = 300;
 
-struct VerifyArgs {
-  std::string plan_path;
+struct VerifyArgs : FileArgs {
   std::string order_path;
-  std::string report_path;
   PlanFlags flags;
 };
 
+constexpr FileCommandText kText = {
+    "verify",
+    "Replay PLAN.json (from any planner; pallet and placements are enough) against its order "
+    "in palletd's physics and print the verdict. Exit 0 when STABLE.",
+    "plan", "plan file (JSON)", "write the plan with this verification to this file"};
+
+
 int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   v1::VerifyPlanRequest request;
-  if (const int read = ReadAnyPlanFile(global, args.plan_path, request.mutable_plan()); read != kOk) {
+  if (const int read = ReadAnyPlanFile(global, args.input, request.mutable_plan()); read != kOk) {
     return read;
   }
   absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);
@@ -42,23 +45,17 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   args.flags.ApplyReplayTo(request.mutable_replay());
   *request.mutable_order() = *std::move(order);
 
-  auto stub = v1::PalletService::NewStub(MakeChannel(global));
-  grpc::ClientContext context;
-  SetDeadline(context, global.DeadlineOr(kDefaultDeadlineS));
-  v1::VerifyPlanResponse response;
-  const auto start = std::chrono::steady_clock::now();
-  const grpc::Status status = stub->VerifyPlan(&context, request, &response);
-  const double call_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (!status.ok()) return ReportRpcError(global, "VerifyPlan", status);
+  const auto called = CallPalletd(global, "VerifyPlan", kDefaultDeadlineS,
+                                  &v1::PalletService::Stub::VerifyPlan, request);
+  if (called.rc != kOk) return called.rc;
+  const v1::VerifyPlanResponse& response = called.response;
+  const double call_s = called.seconds;
 
-  if (!args.report_path.empty()) {
+  if (!args.output.empty()) {
     // The plan as given, with this report as its verification.
     v1::Plan verified = request.plan();
     *verified.mutable_verification() = response.verification();
-    if (absl::Status written = WriteJsonFile(args.report_path, verified); !written.ok()) {
-      return ReportLocalError(global, "cannot write plan", written, kError);
-    }
+    if (const int rc = WriteOutputFile(global, args.output, verified); rc != kOk) return rc;
   }
   ExitCode code = ExitCodeForVerification(response.verification());
   if (response.violations_size() > 0) code = kNotStable;
@@ -66,7 +63,7 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
     nlohmann::json out = VerificationSummaryJson(response.verification(), call_s);
     out["violations"] = nlohmann::json(std::vector<std::string>(response.violations().begin(),
                                                                response.violations().end()));
-    out["plan_file"] = args.plan_path;
+    out["plan_file"] = args.input;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
@@ -79,19 +76,11 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
 }  // namespace
 
 Command RegisterVerifyCommand(CLI::App& root, const GlobalOptions& global) {
-  auto args = std::make_shared<VerifyArgs>();
-  CLI::App* sub = root.add_subcommand(
-      "verify",
-      "Replay PLAN.json (from any planner; pallet and placements are enough) against "
-      "its order in palletd's physics and print the verdict. Exit 0 when STABLE.");
-  sub->add_option("plan", args->plan_path, "plan file (JSON)")->required();
-  sub->add_option("--order", args->order_path,
-                  "the order the plan was made for (masses, limits)")
+  auto [sub, args] = FileCommand<VerifyArgs>(root, kText);
+  sub->add_option("--order", args->order_path, "the order the plan was made for (masses, limits)")
       ->required();
-  sub->add_option("-o,--output", args->report_path,
-                  "write the plan with this verification to this file");
   args->flags.AddReplayTo(sub);
-  return {sub, [&global, args] { return RunVerify(global, *args); }};
+  return Bind(sub, global, args, RunVerify);
 }
 
 }  // namespace palletplan::palletctl

@@ -5,7 +5,7 @@
 // put them down without touching a box already placed, or proves that no such
 // order exists for the robot model.
 //
-// Frame and sides (the plan frame of FORMATS.md, the paper's frame 1:1):
+// Frame and sides (the plan frame of docs/FORMATS.md, the paper's frame 1:1):
 //   paper X ("to the right")  = plan x, along the pallet length;
 //   paper Y ("forward")       = plan y, along the pallet width;
 //   paper Z ("up")            = plan z.

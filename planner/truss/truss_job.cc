@@ -7,6 +7,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "planner/truss/truss_options.h"
 #include "planner/truss/truss_placer.h"
 
 namespace palletplan::truss {
@@ -35,7 +36,7 @@ absl::Status CheckPositive(const std::string& field, double v, double max) {
 int64_t RoundUpMm(double v) { return static_cast<int64_t>(std::ceil(v - 1e-6)); }
 int64_t RoundDownMm(double v) { return static_cast<int64_t>(std::floor(v + 1e-6)); }
 
-// Checks a FORMATS.md label (L|R, C then T|B or W then M|S, digits) against
+// Checks a docs/FORMATS.md label (L|R, C then T|B or W then M|S, digits) against
 // side and role. Empty labels are allowed.
 absl::Status CheckLabel(const std::string& field, const std::string& label, PartSide side,
                         PartRole role) {
@@ -74,13 +75,8 @@ absl::Status CheckLabel(const std::string& field, const std::string& label, Part
 const char* PartSideName(PartSide s) { return s == PartSide::kLeft ? "LEFT" : "RIGHT"; }
 
 const char* PartRoleName(PartRole r) {
-  switch (r) {
-    case PartRole::kTopChord: return "TOP_CHORD";
-    case PartRole::kBottomChord: return "BOTTOM_CHORD";
-    case PartRole::kWebMiddle: return "WEB_MIDDLE";
-    case PartRole::kWebSide: return "WEB_SIDE";
-  }
-  return "WEB_MIDDLE";
+  static constexpr const char* kNames[] = {"TOP_CHORD", "BOTTOM_CHORD", "WEB_MIDDLE", "WEB_SIDE"};
+  return kNames[static_cast<int>(r)];
 }
 
 std::optional<PartSide> ParsePartSide(const std::string& name) {
@@ -98,12 +94,8 @@ std::optional<PartRole> ParsePartRole(const std::string& name) {
 }
 
 const char* PartStatusName(PartStatus s) {
-  switch (s) {
-    case PartStatus::kInBin: return "IN_BIN";
-    case PartStatus::kInBuffer: return "IN_BUFFER";
-    case PartStatus::kNotPlaced: return "NOT_PLACED";
-  }
-  return "NOT_PLACED";
+  static constexpr const char* kNames[] = {"IN_BIN", "IN_BUFFER", "NOT_PLACED"};
+  return kNames[static_cast<int>(s)];
 }
 
 const char* BufferEventKindName(BufferEvent::Kind k) {
@@ -111,31 +103,7 @@ const char* BufferEventKindName(BufferEvent::Kind k) {
 }
 
 absl::Status ValidateParams(const TrussParams& p) {
-  auto finite = [](double v) { return std::isfinite(v); };
-  if (!finite(p.gap_mm) || p.gap_mm < 0) {
-    return Invalid("gap_mm", "must be a finite number >= 0, got " + Num(p.gap_mm));
-  }
-  if (!finite(p.min_inside_fraction) || p.min_inside_fraction <= 0 ||
-      p.min_inside_fraction > 1) {
-    return Invalid("min_inside_fraction",
-                   "must be in (0, 1], got " + Num(p.min_inside_fraction));
-  }
-  if (p.max_layers < 1) {
-    return Invalid("max_layers", "must be >= 1, got " + std::to_string(p.max_layers));
-  }
-  if (!finite(p.stability_threshold) || p.stability_threshold < 0 ||
-      p.stability_threshold > 1) {
-    return Invalid("stability_threshold",
-                   "must be in [0, 1], got " + Num(p.stability_threshold));
-  }
-  if (!finite(p.chord_lane_mm) || p.chord_lane_mm < 0) {
-    return Invalid("chord_lane_mm", "must be a finite number >= 0, got " + Num(p.chord_lane_mm));
-  }
-  if (p.buffer_capacity < 0) {
-    return Invalid("buffer_capacity",
-                   "must be >= 0, got " + std::to_string(p.buffer_capacity));
-  }
-  return absl::OkStatus();
+  return ValidateOptions(TrussOptions(), p, "");
 }
 
 absl::StatusOr<TrussJob> BuildTrussJob(const RawTrussJob& raw, const TrussParams& defaults,

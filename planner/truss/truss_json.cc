@@ -232,7 +232,7 @@ std::string TrussPlanToJson(const TrussJob& job, const TrussPlan& plan, bool pre
                     {"in_bin_volume_utilisation", bin.in_bin_volume_utilisation},
                     {"overall_volume_utilisation", bin.overall_volume_utilisation},
                     {"verification",
-                     {{"verdict", v.verdict},
+                     {{"verdict", VerdictName(v.verdict)},
                       {"reason", v.reason},
                       {"max_displacement_mm", v.max_displacement_mm},
                       {"max_rotation_deg", v.max_rotation_deg},

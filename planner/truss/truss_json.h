@@ -1,4 +1,4 @@
-// Truss job and plan files in the JSON shapes of FORMATS.md (the same keys as
+// Truss job and plan files in the JSON shapes of docs/FORMATS.md (the same keys as
 // the canonical protobuf JSON of proto/palletplan/v1/truss.proto), without
 // protobuf: for palletbench, the tests and anything in-process.
 //
@@ -26,7 +26,7 @@ absl::StatusOr<RawTrussJob> ReadTrussJobFile(const std::string& path);
 // pallet order; a truss job that lacks one of them then says which).
 bool LooksLikeTrussJob(const std::string& text);
 
-// The plan in the FORMATS.md truss plan shape: job_id, bin size, parts[] (one
+// The plan in the docs/FORMATS.md truss plan shape: job_id, bin size, parts[] (one
 // per job part: part_id, truss_id, status, bin, seq, box, layer, stability,
 // reason), bins[] (slot, truss, complete, left / right metrics, verification),
 // buffer_events[], runtime_s.

@@ -32,6 +32,7 @@
 
 #include "absl/status/statusor.h"
 #include "planner/geometry.h"
+#include "planner/verdict.h"
 
 namespace palletplan::truss {
 
@@ -40,7 +41,7 @@ enum class PartRole { kTopChord = 0, kBottomChord = 1, kWebMiddle = 2, kWebSide 
 
 const char* PartSideName(PartSide s);  // "LEFT", "RIGHT"
 const char* PartRoleName(PartRole r);  // "TOP_CHORD", "BOTTOM_CHORD", "WEB_MIDDLE", "WEB_SIDE"
-std::optional<PartSide> ParsePartSide(const std::string& name);  // exact FORMATS.md names
+std::optional<PartSide> ParsePartSide(const std::string& name);  // exact docs/FORMATS.md names
 std::optional<PartRole> ParsePartRole(const std::string& name);
 inline bool IsChord(PartRole r) { return r == PartRole::kTopChord || r == PartRole::kBottomChord; }
 
@@ -110,7 +111,7 @@ struct RawTrussPart {
   double weight_kg = 0;
 };
 
-// FORMATS.md `bins`: the sorting bins and the rules. A rule field that is
+// docs/FORMATS.md `bins`: the sorting bins and the rules. A rule field that is
 // absent (std::nullopt) takes the TrussParams default given to the builder.
 struct RawTrussBins {
   int64_t count = 0;
@@ -204,7 +205,7 @@ struct SideMetrics {
 
 // Physics verdict of one bin, filled by physics/truss_replay.h.
 struct BinVerification {
-  std::string verdict = "NOT_RUN";  // "STABLE", "UNSTABLE", "NOT_RUN"
+  Verdict verdict = Verdict::kNotRun;
   std::string reason;
   double max_displacement_mm = 0;   // largest displacement of any part
   double max_rotation_deg = 0;

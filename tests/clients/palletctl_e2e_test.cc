@@ -12,7 +12,7 @@
 #include "gtest/gtest.h"
 #include "nlohmann/json.hpp"
 #include "palletplan/v1/pallet.pb.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 #include "tests/clients/subprocess.h"
 
 namespace palletplan {

@@ -1,5 +1,5 @@
 // The stability replay tests the product promises: every stored plan in
-// tests/data/plans/ (plan file + order file in the FORMATS.md shapes) is
+// tests/data/plans/ (plan file + order file in the docs/FORMATS.md shapes) is
 // replayed and must get the verdict MANIFEST.txt gives it. Stable plans come
 // from the planner and by hand, unstable ones are made so on purpose (their
 // reason is statics, see make_plans.py). A *.plan.json without a manifest
@@ -15,7 +15,7 @@
 #include "gtest/gtest.h"
 #include "physics/replay.h"
 #include "planner/order.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::physics {
 namespace {

@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 
 namespace palletplan::testing {
 

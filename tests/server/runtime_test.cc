@@ -1,11 +1,12 @@
-// WorkerPool admission and RunStoppable with a fake call (no gRPC).
+// WorkerPool admission and the StopSource chain the calls and jobs use (no
+// gRPC; the calls themselves are tested end to end in palletd_test).
 #include <atomic>
 #include <chrono>
 #include <future>
 #include <thread>
 
 #include "gtest/gtest.h"
-#include "server/call_runner.h"
+#include "planner/stop_token.h"
 #include "server/worker_pool.h"
 
 namespace palletplan {
@@ -61,84 +62,56 @@ TEST(WorkerPool, ClosedPoolIsUnavailableAndAdmittedTasksStillRun) {
   EXPECT_TRUE(ran);
 }
 
-class FakeCall : public CallContext {
- public:
-  bool IsCancelled() const override {
-    return cancelled_ || (deadline_ && Clock::now() >= *deadline_);
-  }
-  std::optional<Clock::time_point> deadline() const override { return deadline_; }
-  std::atomic<bool> cancelled_{false};
-  std::optional<Clock::time_point> deadline_;
-};
-
 // Work that runs until its token says stop; returns why it stopped.
 StopReason RunUntilStopped(StopToken stop) {
   while (stop.Poll() == StopReason::kNone) std::this_thread::sleep_for(1ms);
   return stop.Poll();
 }
 
-TEST(RunStoppable, CallDeadlineStopsTheWorkAndIsDeadlineExceeded) {
-  WorkerPool pool(1, 1);
-  FakeCall call;
-  call.deadline_ = CallContext::Clock::now() + 30ms;
-  StopReason why = StopReason::kNone;
-  const absl::Status s =
-      RunStoppable(pool, call, {}, [&](StopToken stop) { why = RunUntilStopped(stop); });
-  EXPECT_EQ(s.code(), absl::StatusCode::kDeadlineExceeded);
-  EXPECT_EQ(why, StopReason::kDeadline);
+// A call's stop (UnaryCall) is a StopSource with the call's deadline; a job
+// or a time limit chains onto it with StopSource::Linked.
+TEST(StopSource, TheDeadlineStopsTheWorkAsDeadline) {
+  StopSource call(StopToken::Clock::now() + 30ms);
+  EXPECT_EQ(RunUntilStopped(call.token()), StopReason::kDeadline);
 }
 
-TEST(RunStoppable, CancelStopsTheWorkAndIsCancelled) {
-  WorkerPool pool(1, 1);
-  FakeCall call;
+TEST(StopSource, ARequestStopsTheWorkAsCancelled) {
+  StopSource call;
   std::thread canceller([&] {
     std::this_thread::sleep_for(30ms);
-    call.cancelled_ = true;
+    call.RequestStop();
   });
-  StopReason why = StopReason::kNone;
-  const absl::Status s =
-      RunStoppable(pool, call, {}, [&](StopToken stop) { why = RunUntilStopped(stop); });
+  EXPECT_EQ(RunUntilStopped(call.token()), StopReason::kCancelled);
   canceller.join();
-  EXPECT_EQ(s.code(), absl::StatusCode::kCancelled);
-  EXPECT_EQ(why, StopReason::kCancelled);
 }
 
-TEST(RunStoppable, TimeLimitStopsTheWorkWithoutAnError) {
-  WorkerPool pool(1, 1);
-  FakeCall call;
-  RunLimits limits;
-  limits.time_limit = 30ms;
-  StopReason why = StopReason::kNone;
-  const absl::Status s =
-      RunStoppable(pool, call, limits, [&](StopToken stop) { why = RunUntilStopped(stop); });
-  EXPECT_TRUE(s.ok()) << s;
-  EXPECT_EQ(why, StopReason::kDeadline);
+TEST(StopSource, ALinkedSourceStopsWithItsParentAtOnce) {
+  StopSource server;
+  const StopSource job = StopSource::Linked(server.token());
+  const StopToken token = job.token();
+  EXPECT_FALSE(token.stop_requested());
+  server.RequestStop();  // the callback runs here, on this thread
+  EXPECT_EQ(token.Poll(), StopReason::kCancelled);
 }
 
-TEST(RunStoppable, WorkThatFinishesIsOkAndItsResultIsVisible) {
-  WorkerPool pool(1, 1);
-  FakeCall call;
-  int result = 0;
-  const absl::Status s = RunStoppable(pool, call, {}, [&](StopToken) { result = 42; });
-  EXPECT_TRUE(s.ok());
-  EXPECT_EQ(result, 42);
+TEST(StopSource, ALinkedSourceTakesTheEarlierDeadline) {
+  const auto now = StopToken::Clock::now();
+  StopSource call(now + 10h);
+  EXPECT_EQ(StopSource::Linked(call.token(), now + 30ms).token().deadline(), now + 30ms);
+  EXPECT_EQ(StopSource::Linked(call.token(), now + 20h).token().deadline(), now + 10h);
+  EXPECT_EQ(StopSource::Linked(StopToken(), std::nullopt).token().deadline(), std::nullopt);
+  // The time limit stops the work as a deadline, the parent stays running.
+  const StopSource limited = StopSource::Linked(call.token(), now + 30ms);
+  EXPECT_EQ(RunUntilStopped(limited.token()), StopReason::kDeadline);
+  EXPECT_FALSE(call.token().stop_requested());
 }
 
-TEST(RunStoppable, FullPoolIsResourceExhausted) {
-  WorkerPool pool(1, 1);
-  std::promise<void> release;
-  std::shared_future<void> gate = release.get_future().share();
-  auto busy = pool.Submit([gate] { gate.wait(); }, 0ms);
-  ASSERT_TRUE(busy.ok());
-  FakeCall call;
-  RunLimits limits;
-  limits.queue_wait = 5ms;
-  bool ran = false;
-  const absl::Status s = RunStoppable(pool, call, limits, [&](StopToken) { ran = true; });
-  EXPECT_EQ(s.code(), absl::StatusCode::kResourceExhausted);
-  EXPECT_FALSE(ran);
-  release.set_value();
-  busy->get();
+TEST(StopSource, AStopOfTheChildDoesNotStopTheParent) {
+  StopSource parent;
+  StopSource child = StopSource::Linked(parent.token());
+  child.RequestStop();
+  EXPECT_TRUE(child.token().stop_requested());
+  EXPECT_FALSE(parent.token().stop_requested());
 }
 
 }  // namespace

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes the hand-made plans of the stability replay tests (physics, issue 3).
 
-Each case is an order file (FORMATS.md order shape) and a plan file (FORMATS.md
+Each case is an order file (docs/FORMATS.md order shape) and a plan file (docs/FORMATS.md
 plan shape) whose expected verdict follows from statics; MANIFEST.txt lists
 them. Not run by the build or the tests: run it by hand after editing a case.
 """

@@ -55,12 +55,12 @@ TEST(TrussReplayTest, OverhangPastTheOpenEndAgainstStatics) {
   // 1/3 out (the 2/3 rule): centre of mass 200 mm inside: stays.
   TrussPlan keep = OnePart(job, 3000 - 800);
   ASSERT_TRUE(physics::VerifyTrussPlan(job, &keep).ok());
-  EXPECT_EQ(keep.bins[0].verification.verdict, "STABLE");
+  EXPECT_EQ(keep.bins[0].verification.verdict, Verdict::kStable);
   EXPECT_LT(keep.bins[0].verification.max_displacement_mm, 2.0);
   // 60 % out: centre of mass 120 mm past the edge: tips off.
   TrussPlan tip = OnePart(job, 3000 - 480);
   ASSERT_TRUE(physics::VerifyTrussPlan(job, &tip).ok());
-  EXPECT_EQ(tip.bins[0].verification.verdict, "UNSTABLE");
+  EXPECT_EQ(tip.bins[0].verification.verdict, Verdict::kUnstable);
   EXPECT_EQ(tip.bins[0].verification.first_moved_part, "T1-LWM1");
 }
 
@@ -71,7 +71,7 @@ TEST(TrussReplayTest, BadSceneIsAnError) {
   absl::Status s = physics::VerifyTrussPlan(job, &floating);
   EXPECT_EQ(s.code(), absl::StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("bin 0 (truss T1)"), std::string::npos) << s;
-  EXPECT_EQ(floating.bins[0].verification.verdict, "NOT_RUN");
+  EXPECT_EQ(floating.bins[0].verification.verdict, Verdict::kNotRun);
 }
 
 // The scene's envelope follows the job's rules: with 40 % inside allowed, a
@@ -82,7 +82,7 @@ TEST(TrussReplayTest, TheEnvelopeFollowsTheJobsInsideFraction) {
   TrussPlan plan = OnePart(job, 3000 - 1600);  // 1600 mm inside, 2400 mm out
   const absl::Status s = physics::VerifyTrussPlan(job, &plan);
   EXPECT_TRUE(s.ok()) << s;
-  EXPECT_NE(plan.bins[0].verification.verdict, "NOT_RUN");
+  EXPECT_NE(plan.bins[0].verification.verdict, Verdict::kNotRun);
   const physics::Scene scene = physics::TrussBinScene(job, plan, 0);
   EXPECT_LE(scene.envelope.x, -4500);  // (1 - 0.4) / 0.4 of the bin's length
   EXPECT_GE(scene.envelope.max_x(), 3000 + 4500);
@@ -98,7 +98,7 @@ TEST_P(SawReplayTest, EveryBinStable) {
   TrussPlan plan = PlanTruss(*job);
   ASSERT_TRUE(physics::VerifyTrussPlan(*job, &plan).ok());
   for (const TrussBin& b : plan.bins) {
-    EXPECT_EQ(b.verification.verdict, "STABLE")
+    EXPECT_EQ(b.verification.verdict, Verdict::kStable)
         << b.truss_id << ": " << b.verification.reason << " first moved "
         << b.verification.first_moved_part;
     EXPECT_LT(b.verification.max_displacement_mm, 10.0);

@@ -1,13 +1,13 @@
+# JobService over gRPC (in-process server, port 0) and the crash test
+# against a real palletd subprocess.
+palletplan_test(jobs_rpc_test SOURCES job_service_test.cc
+  LINK palletplan::server nlohmann_json::nlohmann_json GTest::gmock
+  DISCOVER TEST_PREFIX "jobs." DISCOVERY_TIMEOUT 30)
+target_compile_definitions(jobs_rpc_test PRIVATE TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+
 find_package(SQLite3 REQUIRED)
-
-add_executable(jobs_test
-  sqlite_job_store_test.cc
-  job_runner_test.cc
-)
-target_link_libraries(jobs_test PRIVATE palletplan::jobs SQLite::SQLite3 absl::strings
-  GTest::gmock GTest::gtest_main)
-gtest_discover_tests(jobs_test TEST_PREFIX "jobs." DISCOVERY_TIMEOUT 30)
-
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/rpc/CMakeLists.txt)
-  add_subdirectory(rpc)
-endif()
+palletplan_test(jobs_crash_test SOURCES jobs_crash_test.cc
+  LINK palletplan::proto palletplan::jobs SQLite::SQLite3 absl::strings
+  DISCOVER TEST_PREFIX "jobs." DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+target_compile_definitions(jobs_crash_test PRIVATE PALLETD_PATH="$<TARGET_FILE:palletd>")
+add_dependencies(jobs_crash_test palletd)

@@ -93,7 +93,7 @@ TEST_F(SequenceServiceTest, WithoutBox4ReturnsTheOneSidedOrder1325) {
   }
   EXPECT_EQ(skus, (std::vector<std::string>{"B1", "B3", "B2", "B4"}));  // 1-3-2-5
   // The order changed, so the old verification no longer applies: NOT_RUN
-  // (FORMATS.md keeps a verification in every plan).
+  // (docs/FORMATS.md keeps a verification in every plan).
   EXPECT_EQ(out.verification().verdict(), v1::NOT_RUN);
   EXPECT_NE(out.verification().reason().find("re-sequenced"), std::string::npos);
   EXPECT_EQ(out.order_id(), "fig5");

@@ -1,6 +1,6 @@
 // PlanTruss through palletd: an in-process server on 127.0.0.1:0 and the
 // generated client. The saw file is read as the canonical protobuf JSON of
-// PlanTrussRequest (so FORMATS.md's truss job and the proto agree), the plan
+// PlanTrussRequest (so docs/FORMATS.md's truss job and the proto agree), the plan
 // must equal the in-process placer's, and every bin replays STABLE.
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "palletplan/v1/truss.grpc.pb.h"
 #include "planner/truss/truss_json.h"
 #include "planner/truss/truss_placer.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 #include "server/server.h"
 #include "server/server_options.h"
 

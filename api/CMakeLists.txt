@@ -1,0 +1,26 @@
+# api/: the wire edge shared by server, clients, bench and jobs: proto <->
+# domain conversion (options through the descriptor tables), the order, plan
+# and truss files (docs/FORMATS.md), the request checks, the option flags of
+# palletctl and palletbench, and the generated options doc.
+find_package(Protobuf REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+palletplan_library(palletplan_api DIR api
+  SOURCES
+    convert.cc
+    job_proto.cc
+    option_doc.cc
+    option_flags.cc
+    option_proto.cc
+    plan_files.cc
+    plan_reader.cc
+    request_checks.cc
+    truss_convert.cc
+  PUBLIC palletplan::proto palletplan::app palletplan::jobs palletplan::planner
+    palletplan::physics palletplan::truss protobuf::libprotobuf CLI11::CLI11
+    absl::status absl::statusor absl::strings
+  PRIVATE absl::str_format)
+
+# Prints (or writes into docs/OPTIONS.md) the options tables.
+add_executable(options_doc options_doc_main.cc)
+target_link_libraries(options_doc PRIVATE palletplan::api)

@@ -1,0 +1,109 @@
+#include "api/job_proto.h"
+
+#include <type_traits>
+
+#include "absl/status/status.h"
+#include "google/protobuf/descriptor.h"
+#include "api/enum_map.h"
+#include "google/protobuf/io/coded_stream.h"
+#include "google/protobuf/io/zero_copy_stream_impl_lite.h"
+
+namespace palletplan::jobs {
+
+namespace {
+constexpr EnumPair<JobState, v1::JobState> kStates[] = {
+    {JobState::kQueued, v1::JOB_QUEUED}, {JobState::kRunning, v1::JOB_RUNNING},
+    {JobState::kSucceeded, v1::JOB_SUCCEEDED}, {JobState::kFailed, v1::JOB_FAILED},
+    {JobState::kCancelled, v1::JOB_CANCELLED}};
+}  // namespace
+
+v1::JobState ToProto(JobState state) { return ToWire(kStates, state, v1::JOB_STATE_UNSPECIFIED); }
+
+std::optional<JobState> JobStateFromProto(int state) { return FromWire(kStates, state); }
+
+const char* JobStateProtoName(v1::JobState state) {
+  const std::optional<JobState> s = JobStateFromProto(state);
+  return s ? JobStateName(*s) : "UNSPECIFIED";
+}
+
+v1::JobKind ToProto(JobKind kind) {
+  return kind == JobKind::kTruss ? v1::JOB_KIND_TRUSS : v1::JOB_KIND_PALLET;
+}
+
+v1::JobProgress ToProto(const JobProgress& p) {
+  v1::JobProgress out;
+  const google::protobuf::Descriptor* d = out.GetDescriptor();
+  const google::protobuf::Reflection* r = out.GetReflection();
+  // The proto's fields have the names of the domain's (app/operation.h).
+  ForEachProgressField(p, [&](const char* key, const auto& v) {
+    const google::protobuf::FieldDescriptor* f = d->FindFieldByName(key);
+    using T = std::decay_t<decltype(v)>;
+    if constexpr (std::is_same_v<T, std::string>) {
+      r->SetString(&out, f, v);
+    } else if constexpr (std::is_same_v<T, double>) {
+      r->SetDouble(&out, f, v);
+    } else {
+      r->SetInt32(&out, f, v);
+    }
+  });
+  return out;
+}
+
+v1::JobError ToProtoError(const absl::Status& error) {
+  v1::JobError out;
+  if (error.ok()) return out;
+  out.set_code(static_cast<int>(error.code()));
+  out.set_code_name(absl::StatusCodeToString(error.code()));
+  out.set_message(std::string(error.message()));
+  return out;
+}
+
+v1::Job ToProto(const Job& job) {
+  v1::Job out;
+  out.set_job_id(job.id);
+  out.set_kind(ToProto(job.kind));
+  out.set_state(ToProto(job.state));
+  out.set_idempotency_key(job.idempotency_key);
+  out.set_client_id(job.client_id);
+  *out.mutable_progress() = ToProto(job.progress);
+  if (!job.error.ok()) *out.mutable_error() = ToProtoError(job.error);
+  out.set_attempts(job.attempts);
+  out.set_cancel_requested(job.cancel_requested);
+  out.set_created_unix_ms(job.created_ms);
+  out.set_started_unix_ms(job.started_ms);
+  out.set_finished_unix_ms(job.finished_ms);
+  out.set_updated_unix_ms(job.updated_ms);
+  out.set_result_stored(job.has_result);
+  out.set_result_bytes(job.result_size);
+  if (!job.result.empty()) out.mutable_result()->ParseFromString(job.result);
+  if (!job.request.empty()) {
+    v1::JobRequest request;
+    if (request.ParseFromString(job.request)) {
+      if (request.has_pallet()) out.set_order_id(request.pallet().order_id());
+    }
+  }
+  return out;
+}
+
+v1::JobEvent ToProto(const std::string& job_id, const JobUpdate& update) {
+  v1::JobEvent out;
+  out.set_job_id(job_id);
+  out.set_state(ToProto(update.state));
+  *out.mutable_progress() = ToProto(update.progress);
+  if (!update.error.ok()) *out.mutable_error() = ToProtoError(update.error);
+  out.set_attempts(update.attempts);
+  return out;
+}
+
+std::string SerializeDeterministic(const google::protobuf::Message& message) {
+  std::string out;
+  {
+    google::protobuf::io::StringOutputStream raw(&out);
+    google::protobuf::io::CodedOutputStream coded(&raw);
+    coded.SetSerializationDeterministic(true);
+    message.SerializeToCodedStream(&coded);
+  }
+  return out;
+}
+
+}  // namespace palletplan::jobs

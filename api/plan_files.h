@@ -1,0 +1,69 @@
+// Order and plan files: the canonical protobuf JSON of the API messages
+// (docs/FORMATS.md), field names kept in snake_case. An order file is a
+// palletplan.v1.PlanPalletRequest, a plan file a palletplan.v1.Plan.
+//
+// Reading rejects unknown fields and malformed JSON with INVALID_ARGUMENT
+// naming the file (a misspelt limit in an order must not be dropped
+// silently); a file that cannot be opened is NOT_FOUND. A plan from another
+// planner (ReadForeignPlanFile) may carry fields of its own. Writing prints
+// every field (zeros included) so a file shows the whole shape.
+//
+// Thread safety: all functions are reentrant.
+#pragma once
+
+#include <string>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "google/protobuf/message.h"
+#include "palletplan/v1/pallet.pb.h"
+#include "physics/replay.h"
+#include "planner/order.h"
+#include "planner/plan.h"
+#include "app/pipeline.h"
+
+namespace palletplan {
+
+// Parses `json` into `message` (cleared first). `source` names the input in
+// errors (a file path, "stdin"). Unknown fields are an error.
+absl::Status ParseJson(absl::string_view json, absl::string_view source,
+                       google::protobuf::Message* message);
+// The canonical JSON of `message`, snake_case names, every primitive field
+// printed, indented when `pretty`.
+std::string ToJson(const google::protobuf::Message& message, bool pretty = true);
+
+// Whole-file forms of the above. WriteJsonFile writes a temporary file next to
+// `path` and renames it, so a reader never sees half a file.
+absl::Status ReadJsonFile(const std::string& path, google::protobuf::Message* message);
+absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Message& message);
+
+// A plan file from any planner, for VerifyPlan: unknown fields are ignored
+// (other planners add their own); any other error, a misspelt enum value
+// included, is one as ReadJsonFile gives it. Returns "" or, when fields were
+// ignored, their paths in alphabetical order, array elements as [*]
+// ("placements[*].pick_point, planner"), for a warning. Values are read as
+// protobuf reads them. A file with unknown keys that also gives a key twice or
+// nests deeper than 32 levels is an error (it cannot be checked).
+absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
+
+// An order file with its options.
+absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path);
+// An order file as raw input for BuildOrder (the options are not read).
+absl::StatusOr<RawOrder> ReadOrderFile(const std::string& path);
+
+// A plan file, against the validated order it was made for (see
+// FromProto(v1::Plan, Order) in api/convert.h for the rules). Errors name
+// the file and the field, e.g. "plan.json: placements[2].sku: unknown sku".
+absl::StatusOr<Plan> ReadPlanFile(const std::string& path, const Order& order);
+// The replay report stored in a plan file (NOT_RUN when it has none).
+absl::StatusOr<physics::StabilityReport> ReadPlanReport(const std::string& path);
+
+// Writes `plan` with `report` in the docs/FORMATS.md plan shape.
+absl::Status WritePlanFile(const std::string& path, const Plan& plan,
+                           const physics::StabilityReport& report);
+// The same for a pipeline's answer, with the safety net's attempts and note
+// (verification.attempts, retry_note); palletbench's plan files.
+absl::Status WritePlanFile(const std::string& path, const VerifiedPlan& verified);
+
+}  // namespace palletplan

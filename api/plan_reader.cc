@@ -1,0 +1,94 @@
+#include "api/plan_reader.h"
+
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "planner/status.h"
+
+namespace palletplan {
+namespace {
+
+// A position (extent = false) or an extent, rounded to whole mm.
+absl::StatusOr<int64_t> ReadMm(double v, const std::string& field, bool extent) {
+  const bool finite = std::isfinite(v) && std::fabs(v) <= kMaxPlanValueMm;
+  const int64_t mm = finite ? std::llround(v) : 0;
+  if (!finite || (extent ? !(v > 0) : mm < 0)) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": must be ", extent ? "> 0" : ">= 0",
+                                                   " and finite, at most 100 m, got ", v));
+  }
+  if (extent && mm < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": must be >= 1 mm after rounding, got ", v));
+  }
+  return mm;
+}
+
+}  // namespace
+
+absl::StatusOr<PlanBoxes> ReadPlanBoxes(const v1::Plan& plan, absl::string_view prefix) {
+  const int n = plan.placements_size();
+  bool all_zero = true;
+  for (const v1::Placement& p : plan.placements()) all_zero &= p.seq() == 0;
+  PlanBoxes out;
+  out.index_of.assign(n, -1);
+  out.boxes.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const v1::Placement& p = plan.placements(i);
+    const std::string f = absl::StrCat(prefix, "placements[", i, "]");
+    Box& b = out.boxes[i];
+    ASSIGN_OR_RETURN(b.x, ReadMm(p.x_mm(), f + ".x_mm", false));
+    ASSIGN_OR_RETURN(b.y, ReadMm(p.y_mm(), f + ".y_mm", false));
+    ASSIGN_OR_RETURN(b.z, ReadMm(p.z_mm(), f + ".z_mm", false));
+    ASSIGN_OR_RETURN(b.size_x, ReadMm(p.size_x_mm(), f + ".size_x_mm", true));
+    ASSIGN_OR_RETURN(b.size_y, ReadMm(p.size_y_mm(), f + ".size_y_mm", true));
+    ASSIGN_OR_RETURN(b.size_z, ReadMm(p.size_z_mm(), f + ".size_z_mm", true));
+    const int k = all_zero ? i : p.seq() - 1;
+    if (k < 0 || k >= n || out.index_of[k] >= 0) {
+      return absl::InvalidArgumentError(absl::StrCat(f, ".seq: must be a permutation of 1..", n,
+                                                     " (or all 0), got ", p.seq()));
+    }
+    out.index_of[k] = i;
+  }
+  return out;
+}
+
+absl::Status CheckPlanGeometry(const v1::Plan& plan, const PlanBoxes& in,
+                               absl::string_view prefix) {
+  const std::vector<Box>& boxes = in.boxes;
+  const int n = static_cast<int>(boxes.size());
+  auto name = [&](int i) { return absl::StrCat(prefix, "placements[", i, "]"); };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      if (Interpenetrate(boxes[i], boxes[j]))
+        return absl::InvalidArgumentError(
+            absl::StrCat(name(i), " and ", name(j), ": boxes overlap"));
+  // On the pallet, when the plan says which (its deck from 0 to length, width).
+  const v1::Pallet& pallet = plan.pallet();
+  for (int i = 0; i < n; ++i) {
+    const Box& b = boxes[i];
+    if ((pallet.length_mm() > 0 && b.max_x() > std::llround(pallet.length_mm())) ||
+        (pallet.width_mm() > 0 && b.max_y() > std::llround(pallet.width_mm()))) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          name(i), ": reaches past the pallet (", pallet.length_mm(), " x ", pallet.width_mm(),
+          " mm) to x = ", b.max_x(), ", y = ", b.max_y()));
+    }
+  }
+  // Every box on the deck or on a box (within 1 mm: sizes are rounded).
+  for (int i = 0; i < n; ++i) {
+    const Box& b = boxes[i];
+    if (b.z <= 1) continue;
+    bool supported = false;
+    for (int j = 0; j < n && !supported; ++j)
+      supported = j != i && std::llabs(boxes[j].max_z() - b.z) <= 1 &&
+                  FootprintOverlap(boxes[j], b) > 0;
+    if (!supported) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(name(i), ": floats: nothing under it at z = ", b.z, " mm"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace palletplan

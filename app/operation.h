@@ -1,0 +1,62 @@
+// What every use case of app/ shares: the limits it enforces, the progress
+// it reports and the sink it reports to. One use case per operation (plan a
+// pallet, verify a plan, sequence a plan, plan a truss job; next: plan a
+// multi-pallet order), each a function
+//   Result Operation(domain input, limits / options, StopToken, ProgressSink)
+// called by its doors: the gRPC handler and the job work function in
+// server/, palletbench, the tests. docs/LAYOUT.md.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "planner/order.h"
+
+namespace palletplan::app {
+
+// The server's limits of one request, as the use cases and the request
+// readers of api/ apply them (RESOURCE_EXHAUSTED above them).
+struct Limits {
+  OrderLimits order;              // boxes and case types of an order
+  int64_t max_plan_boxes = 5000;  // placements of an inbound plan
+  int64_t max_truss_parts = 5000;
+};
+
+// Progress of a running operation. 0 / empty = not reported.
+struct Progress {
+  // What it is doing: "QUEUED", "PLANNING", "SEQUENCING", "VERIFYING",
+  // "PLACING" (truss), "DONE". Free text for forward compatibility.
+  std::string phase;
+  int k = 0;              // k of the sweep run reporting (pallet)
+  int iteration = 0;      // beam iteration of that run
+  int boxes_placed = 0;   // boxes (or truss parts) placed so far
+  int boxes_total = 0;    // boxes (or parts) in the request
+  double best_score = 0;  // best GlobalScore finished so far
+  int runs_done = 0;      // runs of the k sweep finished
+  int runs_total = 0;
+  int replay_done = 0;    // boxes replayed so far in the physics check
+  int replay_total = 0;
+  std::string transport_direction;  // transport test: direction running
+  double transport_g = 0;           // and the level being tried (g)
+
+  friend bool operator==(const Progress&, const Progress&) = default;
+};
+
+// Calls f(name, member) for every field of `p` (const or not), in order: the
+// one list of them, for the job store's JSON and palletplan.v1.JobProgress
+// (whose fields have these names).
+template <typename P, typename F>
+void ForEachProgressField(P& p, F&& f) {
+  f("phase", p.phase), f("k", p.k), f("iteration", p.iteration);
+  f("boxes_placed", p.boxes_placed), f("boxes_total", p.boxes_total);
+  f("best_score", p.best_score), f("runs_done", p.runs_done), f("runs_total", p.runs_total);
+  f("replay_done", p.replay_done), f("replay_total", p.replay_total);
+  f("transport_direction", p.transport_direction), f("transport_g", p.transport_g);
+}
+
+// Called from the operation's threads, as often as it likes; must be cheap
+// and thread-safe. Empty = none.
+using ProgressSink = std::function<void(const Progress&)>;
+
+}  // namespace palletplan::app

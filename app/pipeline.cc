@@ -1,0 +1,107 @@
+#include "app/pipeline.h"
+
+#include <algorithm>
+#include <utility>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "planner/sequence/loading_sequence.h"
+
+namespace palletplan {
+namespace {
+
+// Plans and sequences with `beam` (the robot constraint applied).
+Plan PlanAndSequence(const Order& order, const PipelineOptions& options, BeamSearchParams beam,
+                     StopToken stop, const ProgressFn& progress) {
+  if (options.robot_constraint) beam.drop_filter = sequence::RobotPackableFilter(options.robot);
+  Plan plan = PlanPallet(order, beam, stop, progress);
+  // The planner's seq is a gravity order; the sequencer turns it into an
+  // order the robot model can build, or says why there is none.
+  plan.robot = options.robot;
+  if (absl::Status s = sequence::ApplySequence(plan, options.robot); s.ok()) {
+    plan.robot_packable = true;
+  } else {
+    plan.robot_packable = false;
+    plan.sequence_note = std::string(s.message());
+  }
+  return plan;
+}
+
+std::string AttemptText(const PlanAttempt& a) {
+  std::string s = absl::StrFormat("com_margin %g, min_base_support %g: %d boxes, %s",
+                                  a.com_margin_fraction, a.min_base_support_fraction, a.boxes,
+                                  physics::VerdictName(a.verdict));
+  if (!a.reason.empty()) absl::StrAppend(&s, " (", a.reason, ")");
+  return s;
+}
+
+}  // namespace
+
+absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOptions& options,
+                                           StopToken stop, const ProgressFn& progress) {
+  VerifiedPlan out;
+  out.plan = PlanAndSequence(order, options, options.beam, stop, progress);
+  if (!options.verify || out.plan.stopped != StopReason::kNone) {
+    out.report.stopped = out.plan.stopped;
+    out.not_requested = !options.verify;
+    if (!options.verify) out.report.reason = "not requested: options.verify is false";
+    return out;
+  }
+  const ReplayFn replay = options.replay_fn ? options.replay_fn : ReplayFn(physics::Replay);
+  auto verify = [&](const Plan& plan,
+                    const BeamSearchParams& beam) -> absl::StatusOr<physics::StabilityReport> {
+    absl::StatusOr<physics::StabilityReport> report = replay(plan, options.replay, stop);
+    if (!report.ok())
+      return absl::InternalError(
+          absl::StrCat("the planner made a plan the replay rejects: ", report.status().message()));
+    PlanAttempt a;
+    a.com_margin_fraction = beam.com_margin_fraction;
+    a.min_base_support_fraction = beam.min_base_support_fraction;
+    a.verdict = report->verdict;
+    a.boxes = static_cast<int>(plan.placements.size());
+    if (report->verdict == physics::Verdict::kUnstable) a.reason = report->reason;
+    out.attempts.push_back(std::move(a));
+    return report;
+  };
+
+  absl::StatusOr<physics::StabilityReport> first = verify(out.plan, options.beam);
+  if (!first.ok()) return first.status();
+  out.report = *std::move(first);
+
+  // Safety net: re-plan an UNSTABLE plan with stricter statics.
+  BeamSearchParams last = options.beam;
+  for (const StaticsRetry& r : options.unstable_retries) {
+    if (out.report.verdict != physics::Verdict::kUnstable || stop.stop_requested()) break;
+    BeamSearchParams beam = last;
+    beam.com_margin_fraction = std::max(r.com_margin_fraction, last.com_margin_fraction);
+    beam.min_base_support_fraction =
+        std::max(r.min_base_support_fraction, last.min_base_support_fraction);
+    if (beam.com_margin_fraction == last.com_margin_fraction &&
+        beam.min_base_support_fraction == last.min_base_support_fraction)
+      continue;  // no stricter than the last attempt
+    last = beam;
+    Plan plan = PlanAndSequence(order, options, beam, stop, progress);
+    if (plan.stopped != StopReason::kNone) break;  // keep the first plan and its verdict
+    absl::StatusOr<physics::StabilityReport> report = verify(plan, beam);
+    if (!report.ok()) return report.status();
+    if (report->verdict == physics::Verdict::kStable) {
+      out.plan = std::move(plan);
+      out.report = *std::move(report);
+    } else if (report->verdict == physics::Verdict::kNotRun) {
+      break;  // stopped during the replay: keep the first plan's UNSTABLE report
+    }
+  }
+  if (out.attempts.size() > 1) {
+    std::vector<std::string> parts;
+    for (const PlanAttempt& a : out.attempts) parts.push_back(AttemptText(a));
+    out.retry_note = absl::StrCat(
+        "replay safety net, ", out.attempts.size(), " plans: ", absl::StrJoin(parts, "; then "),
+        out.report.verdict == physics::Verdict::kStable
+            ? "; returned the STABLE one"
+            : "; none STABLE, returned the first plan with its UNSTABLE report");
+  }
+  return out;
+}
+
+}  // namespace palletplan

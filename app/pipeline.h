@@ -1,0 +1,93 @@
+// The planning pipeline palletd, palletbench and the job runner share:
+// plan (beam search) -> loading sequence for the robot model -> physics
+// replay. A plan whose replay fails is never reported as stable.
+//
+// No gRPC here: the RPC handlers convert at the edge and call this.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "physics/replay.h"
+#include "planner/order.h"
+#include "planner/pallet_planner.h"
+#include "planner/option_table.h"
+#include "planner/plan.h"
+#include "planner/stop_token.h"
+
+namespace palletplan {
+
+// One step of the safety net: the statics parameters of a re-plan. Each is a
+// floor: the re-plan uses max(this, the value in PipelineOptions::beam).
+struct StaticsRetry {
+  double com_margin_fraction = 0;        // BeamSearchParams::com_margin_fraction
+  double min_base_support_fraction = 0;  // BeamSearchParams::min_base_support_fraction
+};
+
+// What one plan + replay of PlanAndVerify gave.
+struct PlanAttempt {
+  double com_margin_fraction = 0;        // the parameters it was planned with
+  double min_base_support_fraction = 0;
+  physics::Verdict verdict = physics::Verdict::kNotRun;
+  int boxes = 0;                         // placements
+  std::string reason;                    // the replay's reason when UNSTABLE
+};
+
+// The replay PlanAndVerify calls; tests inject one. Same contract as
+// physics::Replay.
+using ReplayFn = std::function<absl::StatusOr<physics::StabilityReport>(
+    const Plan&, const physics::ReplayParams&, StopToken)>;
+
+struct PipelineOptions {
+  BeamSearchParams beam;
+  physics::ReplayParams replay;
+  bool verify = true;  // run the physics replay (off: verdict NOT_RUN)
+  // Safety net: when the replay says UNSTABLE, plan again with these stricter
+  // statics parameters, in order, until a plan replays STABLE; the first
+  // STABLE one is returned. Parameters no stricter than the last attempt's
+  // are skipped. When none is STABLE (or a stop ends the retries) the first
+  // plan is returned with its UNSTABLE report. Empty = off. Costs one plan +
+  // replay per attempt; the stop token bounds the whole.
+  std::vector<StaticsRetry> unstable_retries = {{0.15, 0.0}, {0.15, 0.75}};
+  ReplayFn replay_fn;  // empty = physics::Replay
+  // The loading sequence is computed for this robot model (Pienkosz 2024).
+  RobotModel robot = RobotModel::kOneSided;
+  // Robot-packability as a hard constraint on drops (Schuster §III-C): the
+  // plan is then always buildable by `robot`. Overrides beam.drop_filter.
+  bool robot_constraint = false;
+  // Wall-clock limit of a plan pallet operation (app/plan_pallet.h), s,
+  // 0 = none: when it is reached the planning returns its best plan so far.
+  // PlanAndVerify itself does not read it (its stop token does the stopping).
+  double time_limit_s = 0;
+};
+
+// The option descriptor table of the pipeline's own options (verify,
+// replan_unstable, robot_model, robot_constraint, time_limit_s): the rows of
+// palletplan.v1.PlanOptions that are not planner (BeamSearchOptions) or
+// replay (physics::ReplayOptions) options.
+const OptionTable<PipelineOptions>& PipelineOptionTable();
+
+struct VerifiedPlan {
+  Plan plan;
+  physics::StabilityReport report;  // verdict NOT_RUN when verify is off
+  // Every plan + replay made, in order (one unless the safety net re-planned);
+  // empty when verify is off or the first planning was stopped. Their count
+  // goes out as verification.attempts.
+  std::vector<PlanAttempt> attempts;
+  // One line on the attempts when there were several (verification.retry_note).
+  std::string retry_note;
+  bool not_requested = false;  // options.verify was false (verdict NOT_RUN)
+};
+
+// Plans, sequences and (unless off) replays `order`, re-planning an UNSTABLE
+// plan as options.unstable_retries says. Errors only when the replay's
+// pre-checks reject a plan (a planner bug: INTERNAL). A stop request ends the
+// planning with the best plan so far and skips the replay (verdict NOT_RUN,
+// report.stopped set); a stop during a re-plan returns the first plan with
+// its UNSTABLE report. A plan whose replay failed is never returned STABLE.
+absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOptions& options,
+                                           StopToken stop = {}, const ProgressFn& progress = {});
+
+}  // namespace palletplan

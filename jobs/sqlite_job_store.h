@@ -1,0 +1,104 @@
+// SqliteJobStore: the embedded JobStore, one SQLite file (Debian
+// libsqlite3-dev) in WAL mode.
+//
+// Durability: every commit that accepts, claims, ends, cancels or re-queues a
+// job runs with synchronous=FULL (the WAL is fsync'ed before the call
+// returns); progress snapshots and lease renewals use synchronous=NORMAL
+// (they survive a process crash, not necessarily a power loss).
+//
+// One palletd per file: Open takes an exclusive flock on PATH.lock, so a
+// second process on the same store fails at start instead of re-queueing the
+// first one's running jobs. Several replicas need a server database behind
+// JobStore (see job_store.h for the claim semantics).
+//
+// Thread safety: all methods may be called concurrently (one writer
+// connection and one reader connection, each behind a mutex).
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "jobs/job_store.h"
+
+struct sqlite3;
+
+namespace palletplan::jobs {
+
+struct SqliteStoreOptions {
+  // The database file. Created (with its directory's permission) when absent.
+  std::string path;
+  // Run `PRAGMA integrity_check` at open (false: `quick_check`).
+  bool full_integrity_check = true;
+  // Take the exclusive PATH.lock (tests that open one file twice on purpose
+  // turn it off; palletd never does).
+  bool lock = true;
+  // How long a write waits for another process's lock, ms.
+  int busy_timeout_ms = 5000;
+  // The clock, ms since the epoch. Empty = system clock.
+  std::function<TimestampMs()> clock;
+};
+
+class SqliteJobStore final : public JobStore {
+ public:
+  // Opens (creating if needed) and checks the store. Errors, each naming the
+  // path: FAILED_PRECONDITION for a file that is not a database, a database
+  // that is not a palletd job store or of a newer schema, a read-only file or
+  // directory, a store locked by another process; DATA_LOSS when the
+  // integrity check fails; UNAVAILABLE when the file cannot be opened.
+  // Does not re-queue anything: the caller (JobRunner::Start) decides.
+  static absl::StatusOr<std::unique_ptr<SqliteJobStore>> Open(SqliteStoreOptions options);
+
+  ~SqliteJobStore() override;
+  SqliteJobStore(const SqliteJobStore&) = delete;
+  SqliteJobStore& operator=(const SqliteJobStore&) = delete;
+
+  absl::StatusOr<SubmitOutcome> Submit(const NewJob& job, const SubmitLimits& limits) override;
+  absl::StatusOr<Job> Get(const std::string& id, bool with_result) override;
+  absl::StatusOr<std::optional<Job>> ClaimNext(const std::string& worker,
+                                               int64_t lease_ms) override;
+  absl::StatusOr<bool> RenewLease(const std::string& id, const std::string& worker, int attempt,
+                                  int64_t lease_ms) override;
+  absl::Status UpdateProgress(const std::string& id, const std::string& worker, int attempt,
+                              const JobProgress& progress) override;
+  absl::Status Finish(const std::string& id, const std::string& worker, int attempt,
+                      const JobOutcome& outcome) override;
+  absl::Status Release(const std::string& id, const std::string& worker, int attempt) override;
+  absl::StatusOr<Job> Cancel(const std::string& id) override;
+  absl::StatusOr<int64_t> RequeueExpired(bool all, int max_attempts) override;
+  absl::StatusOr<int64_t> PruneFinishedBefore(TimestampMs cutoff_ms) override;
+  absl::StatusOr<ListPage> List(const ListFilter& filter, int page_size,
+                                const std::string& page_token) override;
+  absl::StatusOr<StoreCounts> Counts() override;
+  TimestampMs Now() const override;
+
+  // Runs `PRAGMA integrity_check`; OK when it answers "ok", DATA_LOSS with
+  // its first lines otherwise.
+  absl::Status IntegrityCheck();
+
+  const std::string& path() const { return options_.path; }
+
+ private:
+  enum class Durability { kFull, kRelaxed };
+  explicit SqliteJobStore(SqliteStoreOptions options);
+  absl::Status Init();
+  absl::Status SetDurability(Durability d) ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
+  absl::StatusOr<Job> GetLocked(sqlite3* db, const std::string& id, bool with_result);
+  std::string NewId() ABSL_EXCLUSIVE_LOCKS_REQUIRED(write_mu_);
+
+  SqliteStoreOptions options_;
+  int lock_fd_ = -1;
+
+  absl::Mutex write_mu_;
+  sqlite3* writer_ ABSL_GUARDED_BY(write_mu_) = nullptr;
+  Durability durability_ ABSL_GUARDED_BY(write_mu_) = Durability::kFull;
+  uint64_t id_state_ ABSL_GUARDED_BY(write_mu_) = 0;
+
+  absl::Mutex read_mu_;
+  sqlite3* reader_ ABSL_GUARDED_BY(read_mu_) = nullptr;
+};
+
+}  // namespace palletplan::jobs

@@ -1,0 +1,106 @@
+#include "physics/replay_options.h"
+
+namespace palletplan::physics {
+namespace {
+
+using P = ReplayParams;
+
+bool TransportOn(const P& p) { return p.transport_test; }
+
+OptionTable<P> MakeTable() {
+  // Ranges are what the replay supports (docs/OPTIONS.md, "Ranges").
+  return {
+      Opt<&P::friction>("friction", "friction",
+                        "contact friction coefficient between two bodies (box-box, box-deck)")
+          .Range(0, 10),
+      Opt<&P::time_step_s>("time_step_s", "time-step",
+                           "fixed time step; 0 = automatic (1/240 s, 1/480 s above 2 m)")
+          .Range(0, 0.05).Unit("s"),
+      Opt<&P::solver_iterations>("solver_iterations", "solver-iterations",
+                                 "constraint solver iterations")
+          .Range(1, 1000).Clip(),
+      Opt<&P::settle_per_box_s>("settle_per_box_s", "settle-per-box",
+                                "longest settling time after each box is added")
+          .Range(0, 60).Unit("s"),
+      Opt<&P::final_settle_s>("final_settle_s", "final-settle",
+                              "longest settling time of the finished load")
+          .Range(0, 600).Unit("s"),
+      Opt<&P::max_displacement_mm>("max_displacement_mm", "max-displacement",
+                                   "verdict threshold: a box that moved further makes the load "
+                                   "UNSTABLE")
+          .Range(0, 1e6).LoOpen().Unit("mm"),
+      Opt<&P::max_rotation_deg>("max_rotation_deg", "max-rotation",
+                                "verdict threshold: a box that turned further makes the load "
+                                "UNSTABLE")
+          .Range(0, 180).LoOpen().Unit("deg"),
+      Opt<&P::transport_test>("transport_test", "transport-test",
+                              "run the transport test (tilted gravity in +x, -x, +y, -y)")
+          .Aliases("no-transport"),
+      Opt<&P::transport_max_g>("transport_max_g", "transport-max-g",
+                               "highest horizontal acceleration the transport test tries")
+          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn),
+      Opt<&P::transport_step_g>("transport_step_g", "transport-step-g",
+                                "step between the transport test's levels")
+          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn)
+          .DynamicHi([](const P& p) { return p.transport_max_g; }, "transport_max_g"),
+      Opt<&P::transport_hold_s>("transport_hold_s", "transport-hold",
+                                "longest time each transport level is held")
+          .Range(0, 60).LoOpen().Unit("s").Applies(TransportOn),
+      // Parameters of the replay that requests do not set.
+      Opt<&P::heavy_load_ratio>("heavy_load_ratio", "",
+                                "a box carrying more than this times its own mass switches the "
+                                "replay to the heavy-load solver settings")
+          .Range(0, 1e9).LoOpen().Internal(),
+      Opt<&P::heavy_load_solver_iterations>("heavy_load_solver_iterations", "",
+                                            "solver iterations under a heavy load")
+          .Range(1, 1000).Internal(),
+      Opt<&P::heavy_load_time_step_s>("heavy_load_time_step_s", "",
+                                      "longest automatic time step under a heavy load")
+          .Range(0, 0.05).LoOpen().Unit("s").Internal(),
+      Opt<&P::settle_min_per_box_s>("settle_min_per_box_s", "", "shortest settle after each box")
+          .Range(0, 60).Unit("s").Internal(),
+      Opt<&P::final_settle_min_s>("final_settle_min_s", "", "shortest final settle")
+          .Range(0, 600).Unit("s").Internal(),
+      Opt<&P::rest_linear_mm_s>("rest_linear_mm_s", "", "at rest below this mean speed")
+          .Range(0, 1e6).LoOpen().Unit("mm/s").Internal(),
+      Opt<&P::rest_angular_deg_s>("rest_angular_deg_s", "", "at rest below this mean turn rate")
+          .Range(0, 1e6).LoOpen().Unit("deg/s").Internal(),
+      Opt<&P::rest_steps>("rest_steps", "", "steps of a rest window while building")
+          .Range(1, 100000).Internal(),
+      Opt<&P::final_rest_steps>("final_rest_steps", "", "steps of a rest window in the final settle")
+          .Range(1, 100000).Internal(),
+      Opt<&P::jitter_is_rest>("jitter_is_rest", "",
+                              "a box jittering inside the reach it already had is at rest")
+          .Internal(),
+      Opt<&P::freeze_settled>("freeze_settled", "",
+                              "settled boxes are frozen while a new box settles")
+          .Internal(),
+      Opt<&P::settle_support_depth>("settle_support_depth", "",
+                                    "levels of carrying boxes simulated with a new box (-1 = down "
+                                    "to the deck)")
+          .Range(-1, 1000000).Internal(),
+      Opt<&P::stop_at_first_move>("stop_at_first_move", "",
+                                  "end the build at the first box that moved")
+          .Internal(),
+      Opt<&P::runaway_speed_m_s>("runaway_speed_m_s", "", "a faster box ends the replay UNSTABLE")
+          .Range(0, 1e6).LoOpen().Unit("m/s").Internal(),
+      Opt<&P::support_gap_mm>("support_gap_mm", "", "pre-check: largest gap under a supported box")
+          .Range(0, 1000).Unit("mm").Internal(),
+      Opt<&P::side_clearance_mm>("side_clearance_mm", "",
+                                 "each dynamic box is simulated this much narrower in x and y")
+          .Range(0, 5).Unit("mm").Internal(),
+      Opt<&P::transport_min_hold_s>("transport_min_hold_s", "",
+                                    "shortest time a transport level is held before it may count "
+                                    "as held")
+          .Range(0, 60).Unit("s").Applies(TransportOn).Internal(),
+  };
+}
+
+}  // namespace
+
+const OptionTable<ReplayParams>& ReplayOptions() {
+  static const OptionTable<ReplayParams>* table = new OptionTable<ReplayParams>(MakeTable());
+  return *table;
+}
+
+}  // namespace palletplan::physics

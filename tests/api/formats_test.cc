@@ -1,0 +1,116 @@
+// Every example of docs/FORMATS.md parses with the reader the project uses
+// for that kind of file, and the writers write what the spec says.
+#include <fstream>
+#include <map>
+#include <regex>
+#include <sstream>
+#include <string>
+
+#include "api/convert.h"
+#include "api/plan_files.h"
+#include "api/plan_reader.h"
+#include "api/request_checks.h"
+#include "api/truss_convert.h"
+#include "app/operations.h"
+#include "gtest/gtest.h"
+#include "palletplan/v1/pallet.pb.h"
+#include "palletplan/v1/truss.pb.h"
+#include "planner/truss/truss_json.h"
+
+namespace palletplan {
+namespace {
+
+// The ```json blocks after each "<!-- example: KIND -->" marker.
+std::map<std::string, std::string> Examples() {
+  std::ifstream in(std::string(PALLETPLAN_SOURCE_DIR) + "/docs/FORMATS.md");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string doc = ss.str();
+  std::map<std::string, std::string> out;
+  const std::regex marker("<!-- example: (\\w+) -->\\s*```json\\n([\\s\\S]*?)```");
+  for (auto it = std::sregex_iterator(doc.begin(), doc.end(), marker); it != std::sregex_iterator();
+       ++it) {
+    out[(*it)[1]] = (*it)[2];
+  }
+  return out;
+}
+
+class FormatsTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    examples_ = Examples();
+    for (const char* kind : {"order", "plan", "truss_job", "truss_plan"}) {
+      ASSERT_TRUE(examples_.count(kind)) << "docs/FORMATS.md has no example " << kind;
+    }
+  }
+  std::map<std::string, std::string> examples_;
+};
+
+TEST_F(FormatsTest, TheOrderExampleIsAValidOrderWithValidOptions) {
+  v1::PlanPalletRequest request;
+  ASSERT_TRUE(ParseJson(examples_["order"], "order", &request).ok());
+  absl::StatusOr<PalletRequest> in = ReadPalletRequest(request, app::Limits(), PipelineOptions());
+  ASSERT_TRUE(in.ok()) << in.status();
+  EXPECT_EQ(in->order.total_boxes(), 12);
+  EXPECT_EQ(in->options.beam.k_max, 25);
+}
+
+TEST_F(FormatsTest, ThePlanExampleReadsAgainstTheOrderExample) {
+  v1::PlanPalletRequest order_request;
+  ASSERT_TRUE(ParseJson(examples_["order"], "order", &order_request).ok());
+  absl::StatusOr<Order> order = ReadOrderRequest(order_request, app::Limits(), "");
+  ASSERT_TRUE(order.ok()) << order.status();
+  v1::Plan plan;
+  ASSERT_TRUE(ParseJson(examples_["plan"], "plan", &plan).ok());
+  absl::StatusOr<Plan> read = FromProto(plan, *order);
+  ASSERT_TRUE(read.ok()) << read.status();
+  ASSERT_EQ(read->placements.size(), 2u);
+  EXPECT_TRUE(read->placements[1].turned);
+  EXPECT_EQ(read->placements[1].weight_g, 8500);
+  EXPECT_EQ(FromProto(plan.verification()).verdict, Verdict::kStable);
+  // And the plan writer writes every key of the example.
+  const std::string written = ToJson(ToProto(*read, FromProto(plan.verification())));
+  for (const char* key : {"\"seq\"", "\"x_mm\"", "\"size_z_mm\"", "\"up\"", "\"turned\"",
+                          "\"weight_kg\"", "\"unplaced\"", "\"metrics\"", "\"verification\""}) {
+    EXPECT_NE(written.find(key), std::string::npos) << key;
+  }
+}
+
+// Both truss job readers (the proto JSON of palletctl, PlanTruss and jobs; the
+// file reader of the benchmarks) take the example and agree.
+TEST_F(FormatsTest, TheTrussJobExampleReadsWithBothReaders) {
+  v1::PlanTrussRequest request;
+  ASSERT_TRUE(ParseJson(examples_["truss_job"], "truss_job", &request).ok());
+  absl::StatusOr<TrussRequest> in = ReadTrussRequest(request, app::Limits());
+  ASSERT_TRUE(in.ok()) << in.status();
+  absl::StatusOr<truss::RawTrussJob> raw = truss::ParseTrussJobJson(examples_["truss_job"], "doc");
+  ASSERT_TRUE(raw.ok()) << raw.status();
+  absl::StatusOr<truss::TrussJob> job = truss::BuildTrussJob(*raw);
+  ASSERT_TRUE(job.ok()) << job.status();
+  ASSERT_EQ(job->parts.size(), in->job.parts.size());
+  EXPECT_EQ(job->bin_length_mm, in->job.bin_length_mm);
+}
+
+// The truss plan example is a TrussPlan, and both truss plan writers (the
+// proto of palletctl and PlanTruss, the JSON of jobs and benchmarks) write
+// that shape.
+TEST_F(FormatsTest, TheTrussPlanExampleAndBothWritersHaveOneShape) {
+  v1::TrussPlan example;
+  ASSERT_TRUE(ParseJson(examples_["truss_plan"], "truss_plan", &example).ok());
+  EXPECT_EQ(example.parts(1).status(), v1::NOT_PLACED);
+
+  v1::PlanTrussRequest request;
+  ASSERT_TRUE(ParseJson(examples_["truss_job"], "truss_job", &request).ok());
+  absl::StatusOr<TrussRequest> in = ReadTrussRequest(request, app::Limits());
+  ASSERT_TRUE(in.ok());
+  absl::StatusOr<truss::TrussPlan> plan = app::PlanTruss(in->job, /*replay=*/false, StopToken());
+  ASSERT_TRUE(plan.ok());
+  v1::TrussPlan from_json;
+  const absl::Status parsed =
+      ParseJson(truss::TrussPlanToJson(in->job, *plan), "TrussPlanToJson", &from_json);
+  ASSERT_TRUE(parsed.ok()) << parsed;
+  EXPECT_EQ(from_json.SerializeAsString(), ToProto(in->job, *plan).SerializeAsString());
+}
+
+}  // namespace
+}  // namespace palletplan

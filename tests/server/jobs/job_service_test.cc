@@ -1,0 +1,360 @@
+// JobService through a real gRPC channel (in-process server on 127.0.0.1,
+// port 0) over a real SQLite store: with a fake work function for the
+// service's own behaviour, and with the real work (PlanAndVerify) on a small
+// order and a truss job.
+#include "server/job_service.h"
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/notification.h"
+#include "gmock/gmock.h"
+#include "grpcpp/grpcpp.h"
+#include "gtest/gtest.h"
+#include "nlohmann/json.hpp"
+#include "palletplan/v1/jobs.grpc.pb.h"
+#include "api/job_proto.h"
+#include "server/job_work.h"
+#include "jobs/sqlite_job_store.h"
+#include "tests/server/jobs/small_order.h"
+#include "tests/jobs/test_util.h"
+
+namespace palletplan::jobs {
+namespace {
+
+using ::testing::HasSubstr;
+using testing::SmallOrder;
+using testing::TempDir;
+
+v1::SubmitJobRequest Submit(const v1::PlanPalletRequest& order, const std::string& key = "") {
+  v1::SubmitJobRequest s;
+  *s.mutable_job()->mutable_pallet() = order;
+  s.set_idempotency_key(key);
+  return s;
+}
+
+class JobServiceTest : public ::testing::Test {
+ protected:
+  // Starts the service with `work` (empty = the real MakeJobWork). With
+  // `hold_planning` the work waits after its first PLANNING progress until
+  // planning_seen_ is notified: WatchJob streams the latest state, not every
+  // transition, so a watcher could otherwise miss a phase that lasts 1 ms.
+  void StartService(WorkFn work, bool hold_planning = false) {
+    SqliteStoreOptions so;
+    so.path = dir_.File("jobs.db");
+    auto store = SqliteJobStore::Open(so);
+    ASSERT_TRUE(store.ok()) << store.status();
+    JobWorkEnv env;
+    env.pipeline_defaults.beam.threads = 1;
+    env.pipeline_defaults.replay.transport_test = false;
+    if (!work) work = MakeJobWork(env);
+    if (hold_planning) work = HoldAtPlanning(std::move(work), &planning_seen_);
+    JobRunnerOptions ro;
+    ro.workers = 1;
+    ro.worker_id = "test";
+    auto service = JobServiceImpl::Create(std::move(*store), std::move(work), ro, env);
+    ASSERT_TRUE(service.ok()) << service.status();
+    service_ = std::move(*service);
+    grpc::ServerBuilder builder;
+    int port = 0;
+    builder.AddListeningPort("127.0.0.1:0", grpc::InsecureServerCredentials(), &port);
+    builder.RegisterService(service_.get());
+    server_ = builder.BuildAndStart();
+    ASSERT_NE(server_, nullptr);
+    stub_ = v1::JobService::NewStub(
+        grpc::CreateChannel(absl::StrCat("127.0.0.1:", port), grpc::InsecureChannelCredentials()));
+  }
+  void TearDown() override {
+    if (!planning_seen_.HasBeenNotified()) planning_seen_.Notify();
+    if (server_) server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(1));
+    if (service_) service_->Shutdown(std::chrono::milliseconds(0));
+  }
+
+  std::unique_ptr<grpc::ClientContext> Ctx() {
+    auto c = std::make_unique<grpc::ClientContext>();
+    c->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+    return c;
+  }
+  grpc::Status DoSubmit(const v1::SubmitJobRequest& r, v1::SubmitJobResponse* out) {
+    auto c = Ctx();
+    return stub_->SubmitJob(c.get(), r, out);
+  }
+  // The events of WatchJob to the end; `on_event` sees each as it arrives.
+  std::vector<v1::JobEvent> Watch(const std::string& id, grpc::Status* status = nullptr,
+                                  const std::function<void(const v1::JobEvent&)>& on_event = {}) {
+    auto c = Ctx();
+    v1::WatchJobRequest r;
+    r.set_job_id(id);
+    auto reader = stub_->WatchJob(c.get(), r);
+    std::vector<v1::JobEvent> events;
+    v1::JobEvent e;
+    while (reader->Read(&e)) {
+      if (on_event) on_event(e);
+      events.push_back(e);
+    }
+    grpc::Status s = reader->Finish();
+    if (status) *status = s;
+    return events;
+  }
+  v1::Job Get(const std::string& id, bool with_result) {
+    auto c = Ctx();
+    v1::GetJobRequest r;
+    r.set_job_id(id);
+    r.set_include_result(with_result);
+    v1::Job job;
+    EXPECT_TRUE(stub_->GetJob(c.get(), r, &job).ok());
+    return job;
+  }
+
+  static WorkFn HoldAtPlanning(WorkFn inner, absl::Notification* seen) {
+    return [inner = std::move(inner), seen](const Job& job, StopToken stop,
+                                            const ProgressSink& progress) {
+      std::atomic<bool> held{false};
+      ProgressSink holding = [&](const JobProgress& p) {
+        progress(p);
+        if (p.phase == "PLANNING" && !held.exchange(true)) {
+          seen->WaitForNotificationWithTimeout(absl::Seconds(30));
+        }
+      };
+      return inner(job, stop, holding);
+    };
+  }
+
+  TempDir dir_;
+  absl::Notification planning_seen_;
+  std::unique_ptr<JobServiceImpl> service_;
+  std::unique_ptr<grpc::Server> server_;
+  std::unique_ptr<v1::JobService::Stub> stub_;
+};
+
+// Finishes "poll" requests only when stopped; others at once with "r:<order_id>".
+WorkFn FakeWork() {
+  return [](const Job& job, StopToken stop, const ProgressSink& progress)
+             -> absl::StatusOr<std::string> {
+    v1::JobRequest request;
+    request.ParseFromString(job.request);
+    const std::string id = request.pallet().order_id();
+    JobProgress p;
+    p.phase = "PLANNING";
+    p.k = 1;
+    progress(p);
+    if (id == "poll") {
+      while (!stop.stop_requested()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    v1::JobResult result;
+    result.mutable_pallet()->mutable_plan()->set_order_id("r:" + id);
+    return result.SerializeAsString();
+  };
+}
+
+TEST_F(JobServiceTest, InvalidOrderIsRejectedAtSubmitNamingTheField) {
+  StartService(FakeWork());
+  v1::PlanPalletRequest bad = SmallOrder("bad");
+  bad.mutable_items(1)->set_length_mm(-5);
+  v1::SubmitJobResponse out;
+  grpc::Status s = DoSubmit(Submit(bad), &out);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("job.pallet.items[1].length_mm"));
+  s = DoSubmit(v1::SubmitJobRequest(), &out);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("job: required"));
+  v1::SubmitJobRequest truss;
+  truss.mutable_job()->mutable_truss()->set_job_json("{not json");
+  s = DoSubmit(truss, &out);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("job.truss."));
+}
+
+TEST_F(JobServiceTest, IdempotencyOverTheWire) {
+  StartService(FakeWork());
+  v1::SubmitJobResponse a, b, c;
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("o1"), "key-1"), &a).ok());
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("o1"), "key-1"), &b).ok());
+  EXPECT_TRUE(a.created());
+  EXPECT_FALSE(b.created());
+  EXPECT_EQ(a.job().job_id(), b.job().job_id());
+  grpc::Status s = DoSubmit(Submit(SmallOrder("o2"), "key-1"), &c);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::ALREADY_EXISTS);
+  EXPECT_THAT(s.error_message(), HasSubstr(a.job().job_id()));
+  EXPECT_EQ(a.job().state(), v1::JOB_QUEUED);
+  EXPECT_EQ(a.job().kind(), v1::JOB_KIND_PALLET);
+  EXPECT_EQ(a.job().order_id(), "o1");
+  EXPECT_THAT(a.job().client_id(), HasSubstr("127.0.0.1"));
+}
+
+TEST_F(JobServiceTest, WatchEndsWithTheFinalStateAndTheResultIsKept) {
+  StartService(FakeWork());
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("o1")), &a).ok());
+  grpc::Status status;
+  auto events = Watch(a.job().job_id(), &status);
+  EXPECT_TRUE(status.ok()) << status.error_message();
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED);
+  for (size_t i = 0; i + 1 < events.size(); ++i) {
+    EXPECT_NE(events[i].state(), v1::JOB_SUCCEEDED);
+  }
+  v1::Job job = Get(a.job().job_id(), true);
+  EXPECT_EQ(job.state(), v1::JOB_SUCCEEDED);
+  EXPECT_TRUE(job.result_stored());
+  EXPECT_EQ(job.result().pallet().plan().order_id(), "r:o1");
+  EXPECT_FALSE(Get(a.job().job_id(), false).has_result());
+
+  auto c = Ctx();
+  v1::WatchJobRequest r;
+  r.set_job_id("jdoesnotexist0000");
+  auto reader = stub_->WatchJob(c.get(), r);
+  v1::JobEvent e;
+  EXPECT_FALSE(reader->Read(&e));
+  EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+TEST_F(JobServiceTest, CancelRunningOverTheWire) {
+  StartService(FakeWork());
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("poll")), &a).ok());
+  // Wait until it runs.
+  for (int i = 0; i < 5000 && Get(a.job().job_id(), false).state() != v1::JOB_RUNNING; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  auto c = Ctx();
+  v1::CancelJobRequest cr;
+  cr.set_job_id(a.job().job_id());
+  v1::Job after;
+  ASSERT_TRUE(stub_->CancelJob(c.get(), cr, &after).ok());
+  auto events = Watch(a.job().job_id());
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_CANCELLED);
+  EXPECT_EQ(Get(a.job().job_id(), true).result().pallet().plan().order_id(), "r:poll");
+}
+
+TEST_F(JobServiceTest, ListFiltersAndPages) {
+  StartService(FakeWork());
+  std::vector<std::string> ids;
+  for (int i = 0; i < 5; ++i) {
+    v1::SubmitJobResponse a;
+    ASSERT_TRUE(DoSubmit(Submit(SmallOrder(absl::StrCat("o", i))), &a).ok());
+    ids.push_back(a.job().job_id());
+  }
+  for (const auto& id : ids) Watch(id);
+  v1::ListJobsRequest r;
+  r.set_page_size(2);
+  r.add_states(v1::JOB_SUCCEEDED);
+  std::vector<std::string> seen;
+  for (int pages = 0; pages < 10; ++pages) {
+    auto c = Ctx();
+    v1::ListJobsResponse page;
+    ASSERT_TRUE(stub_->ListJobs(c.get(), r, &page).ok());
+    for (const auto& j : page.jobs()) seen.push_back(j.job_id());
+    if (page.next_page_token().empty()) break;
+    r.set_page_token(page.next_page_token());
+  }
+  EXPECT_EQ(seen, std::vector<std::string>(ids.rbegin(), ids.rend()));
+  v1::ListJobsRequest bad;
+  bad.add_states(v1::JOB_STATE_UNSPECIFIED);
+  auto c = Ctx();
+  v1::ListJobsResponse page;
+  EXPECT_EQ(stub_->ListJobs(c.get(), bad, &page).error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+}
+
+// The real work function: the job's result is the full plan and its physics
+// report, and progress went through PLANNING.
+TEST_F(JobServiceTest, RealPipelineJobReturnsAVerifiedPlan) {
+  StartService(nullptr, /*hold_planning=*/true);
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("real")), &a).ok());
+  auto events = Watch(a.job().job_id(), nullptr, [&](const v1::JobEvent& e) {
+    if (e.progress().phase() == "PLANNING" && !planning_seen_.HasBeenNotified()) {
+      planning_seen_.Notify();
+    }
+  });
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED) << events.back().error().message();
+  bool planning = false;
+  for (const auto& e : events) {
+    if (e.progress().phase() == "PLANNING") {
+      planning = true;
+      EXPECT_EQ(e.progress().boxes_total(), 10);
+    }
+  }
+  EXPECT_TRUE(planning);
+  // Replay progress, in the VERIFYING events that got through the throttle,
+  // counts boxes built (0 before the replay starts) out of the boxes placed.
+  for (const auto& e : events) {
+    if (e.progress().phase() != "VERIFYING") continue;
+    EXPECT_LE(e.progress().replay_done(), e.progress().replay_total());
+  }
+  v1::Job job = Get(a.job().job_id(), true);
+  const v1::Plan& plan = job.result().pallet().plan();
+  EXPECT_EQ(plan.order_id(), "real");
+  // Every box accounted for: placed or listed as unplaced.
+  int64_t unplaced = 0;
+  for (const auto& u : plan.unplaced()) unplaced += u.quantity();
+  EXPECT_EQ(plan.placements_size() + unplaced, 10);
+  EXPECT_GT(plan.placements_size(), 0);
+  EXPECT_NE(plan.verification().verdict(), v1::NOT_RUN);
+}
+
+// A truss job gets the placer's plan with every bin replayed, as PlanTruss
+// returns it (saw-01: four trusses, four bins, all STABLE in the truss tests).
+TEST_F(JobServiceTest, TrussJobReturnsReplayedBins) {
+  StartService(nullptr);
+  std::ifstream in(std::string(TEST_DATA_DIR) + "/truss/saw-01.json");
+  ASSERT_TRUE(in.good());
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::SubmitJobRequest submit;
+  submit.mutable_job()->mutable_truss()->set_job_json(text.str());
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(submit, &a).ok());
+  EXPECT_EQ(a.job().kind(), v1::JOB_KIND_TRUSS);
+  auto events = Watch(a.job().job_id());
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED) << events.back().error().message();
+  v1::Job job = Get(a.job().job_id(), true);
+  const nlohmann::json plan = nlohmann::json::parse(job.result().truss().plan_json());
+  ASSERT_EQ(plan["bins"].size(), 4u);
+  for (const auto& bin : plan["bins"]) {
+    EXPECT_FALSE(bin["parts"].empty());
+    EXPECT_EQ(bin["verification"]["verdict"], "STABLE") << bin.dump();
+  }
+  // Progress ends with the parts the placer put in bins.
+  int in_bin = 0;
+  for (const auto& part : plan["parts"]) in_bin += part["status"] == "IN_BIN";
+  EXPECT_GT(in_bin, 0);
+  EXPECT_EQ(events.back().progress().boxes_placed(), in_bin);
+  EXPECT_EQ(events.back().progress().boxes_total(), static_cast<int>(plan["parts"].size()));
+  EXPECT_EQ(job.progress().boxes_placed(), in_bin);  // and GetJob says the same
+}
+
+// The real work function, called directly (no throttle between it and the
+// sink): after the build's replay progress, the transport test reports each
+// direction and level, with the replay's counts kept.
+TEST(JobWorkTest, PalletJobReportsTheTransportTest) {
+  const WorkFn work = MakeJobWork(JobWorkEnv{});
+  Job job;
+  job.kind = JobKind::kPallet;
+  job.request = Submit(SmallOrder("transport")).job().SerializeAsString();
+  std::vector<JobProgress> seen;
+  auto result = work(job, StopToken{}, [&](const JobProgress& p) { seen.push_back(p); });
+  ASSERT_TRUE(result.ok()) << result.status();
+  std::vector<std::string> directions;
+  for (const JobProgress& p : seen) {
+    if (p.transport_direction.empty()) continue;
+    EXPECT_EQ(p.phase, "VERIFYING");
+    EXPECT_GT(p.transport_g, 0);
+    EXPECT_EQ(p.replay_done, p.replay_total);
+    EXPECT_GT(p.replay_total, 0);
+    if (directions.empty() || directions.back() != p.transport_direction)
+      directions.push_back(p.transport_direction);
+  }
+  EXPECT_EQ(directions, (std::vector<std::string>{"+x", "-x", "+y", "-y"}));
+}
+
+}  // namespace
+}  // namespace palletplan::jobs
