@@ -82,6 +82,9 @@ void PalletServer::Shutdown(std::chrono::milliseconds grace) {
     pool_->Close();
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_->Wait();
+    // A call finishes from its worker (unary_call.h): the task ends just
+    // after the call does.
+    pool_->WaitIdle();
     registry_.RunShutdownHooks();
     spdlog::info("palletd stopped");
   });

@@ -52,6 +52,11 @@ void WorkerPool::Close() {
   room_.notify_all();
 }
 
+void WorkerPool::WaitIdle() {
+  std::unique_lock<std::mutex> lock(mu_);
+  room_.wait(lock, [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return admitted_ == 0; });
+}
+
 int WorkerPool::admitted() const {
   std::lock_guard<std::mutex> lock(mu_);
   return admitted_;
@@ -79,7 +84,7 @@ void WorkerPool::WorkerLoop() {
       std::lock_guard<std::mutex> lock(mu_);
       --admitted_;
     }
-    room_.notify_one();
+    room_.notify_all();  // a submitter waiting for room, or WaitIdle
     if (error) {
       task.done.set_exception(error);
     } else {

@@ -40,6 +40,8 @@ class WorkerPool {
 
   // Refuses new tasks from now on (admitted ones still run).
   void Close();
+  // Returns when no task is admitted (every admitted task has run).
+  void WaitIdle();
 
   int admitted() const;  // running + waiting for a thread
   int capacity() const { return capacity_; }

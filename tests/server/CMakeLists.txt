@@ -52,9 +52,11 @@ add_dependencies(palletd_process_test palletd)
 target_compile_definitions(palletd_process_test PRIVATE PALLETD_BINARY="$<TARGET_FILE:palletd>")
 
 # The external client: Python with Debian's python3-grpcio, no project code.
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
+# Debian's interpreter (it has python3-grpcio; the python3 first on PATH may be
+# another one): a missing one stops configure.
+find_program(PALLETPLAN_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
 add_test(NAME python_client_plans_and_checks_health
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/python_client/plan_client.py
+  COMMAND ${PALLETPLAN_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/python_client/plan_client.py
     --palletd $<TARGET_FILE:palletd>
     --proto-dir ${PROJECT_SOURCE_DIR}/proto
     --health-proto-dir /usr/share/grpc-proto

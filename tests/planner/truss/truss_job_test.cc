@@ -117,6 +117,8 @@ TEST(TrussJobTest, BadEnumsAndLabels) {
   EXPECT_TRUE(BuildTrussJob(raw).ok());
 }
 
+// The rules are checked by the truss option table (truss_options.h), in its
+// one wording of a bad value.
 TEST(TrussJobTest, BinsAndRules) {
   RawTrussJob raw = Good();
   raw.bins.count = 0;
@@ -132,16 +134,16 @@ TEST(TrussJobTest, BinsAndRules) {
   EXPECT_EQ(Error(raw), "bins.max_layers: must be a whole number in [1, 1000], got 2.5");
   raw = Good();
   raw.bins.gap_mm = -1;
-  EXPECT_EQ(Error(raw), "bins.gap_mm: must be a finite number >= 0, got -1");
+  EXPECT_EQ(Error(raw), "bins.gap_mm: must be in [0, 100000], got -1");
   raw = Good();
   raw.bins.stability_threshold = std::nan("");
-  EXPECT_EQ(Error(raw), "bins.stability_threshold: must be in [0, 1], got nan");
+  EXPECT_EQ(Error(raw), "bins.stability_threshold: must be finite, got nan");
   raw = Good();
   raw.parts.clear();
   EXPECT_EQ(Error(raw), "parts: must not be empty");
   TrussParams bad;
   bad.buffer_capacity = -1;
-  EXPECT_EQ(Error(Good(), bad), "params.buffer_capacity: must be >= 0, got -1");
+  EXPECT_EQ(Error(Good(), bad), "params.buffer_capacity: must be in [0, 1000000000], got -1");
 }
 
 TEST(TrussJobTest, OverLimitsIsResourceExhausted) {

@@ -133,7 +133,7 @@ TEST_F(TrussServiceTest, InvalidJobsNameThePartAndTheServerStaysUp) {
       {[](v1::PlanTrussRequest* r) { r->mutable_bins()->set_min_inside_fraction(2); },
        "bins.min_inside_fraction: must be in (0, 1], got 2"},
       {[](v1::PlanTrussRequest* r) { r->mutable_options()->set_chord_lane_mm(-1); },
-       "options.chord_lane_mm: must be a finite number >= 0, got -1"},
+       "options.chord_lane_mm: must be in [0, 100000], got -1"},
   };
   const v1::PlanTrussRequest good = Saw06();
   for (const Case& c : cases) {
