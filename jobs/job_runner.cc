@@ -30,6 +30,10 @@ bool SameUpdate(const JobUpdate& a, const JobUpdate& b) {
   return a.state == b.state && a.progress == b.progress && a.error == b.error;
 }
 
+// How often subscribers are told to look again without a local update (the
+// store may have changed through another replica), ms.
+constexpr int64_t kWatchStoreIntervalMs = 250;
+
 // Hub entries of terminal jobs are dropped this long after the end (the store
 // still answers for them).
 constexpr int64_t kHubKeepTerminalMs = 60 * 1000;
@@ -155,7 +159,7 @@ absl::StatusOr<Job> JobRunner::Cancel(const std::string& id) {
 
 void JobRunner::Publish(const std::string& id, JobState state, const JobProgress& progress,
                         const absl::Status& error, int attempts) {
-  absl::MutexLock l(&hub_mu_);
+  absl::ReleasableMutexLock l(&hub_mu_);
   HubEntry& e = hub_[id];
   e.update.version = ++hub_version_;
   e.update.state = state;
@@ -164,6 +168,42 @@ void JobRunner::Publish(const std::string& id, JobState state, const JobProgress
   e.update.attempts = attempts;
   e.terminal_since_ms = IsTerminal(state) ? SteadyMs() : 0;
   hub_cv_.SignalAll();
+  l.Release();
+  NotifySubscribers();
+}
+
+uint64_t JobRunner::Subscribe(std::function<void()> notify) {
+  // Not shared yet: no lock (a caller may hold its own lock that `notify`
+  // takes, which must not be ordered before s->mu).
+  auto s = std::make_shared<Subscriber>(std::move(notify));
+  absl::MutexLock l(&subs_mu_);
+  subs_[++next_sub_] = s;
+  return next_sub_;
+}
+
+void JobRunner::Unsubscribe(uint64_t id) {
+  std::shared_ptr<Subscriber> s;
+  {
+    absl::MutexLock l(&subs_mu_);
+    auto it = subs_.find(id);
+    if (it == subs_.end()) return;
+    s = it->second;
+    subs_.erase(it);
+  }
+  absl::MutexLock sl(&s->mu);  // waits for a call under way
+  s->notify = nullptr;
+}
+
+void JobRunner::NotifySubscribers() {
+  std::vector<std::shared_ptr<Subscriber>> subs;
+  {
+    absl::MutexLock l(&subs_mu_);
+    for (const auto& [id, s] : subs_) subs.push_back(s);
+  }
+  for (const auto& s : subs) {
+    absl::MutexLock sl(&s->mu);
+    if (s->notify) s->notify();
+  }
 }
 
 absl::StatusOr<JobUpdate> JobRunner::Snapshot(const std::string& id) {
@@ -369,7 +409,7 @@ void JobRunner::HousekeepingLoop() {
   const int64_t tick = std::max<int64_t>(
       10, std::min({options_.progress_persist_interval_ms, renew_every, options_.poll_interval_ms,
                     options_.prune_interval_ms}));
-  int64_t next_persist = 0, next_renew = 0, next_requeue = 0, next_prune = 0;
+  int64_t next_persist = 0, next_renew = 0, next_requeue = 0, next_prune = 0, next_notify = 0;
   for (;;) {
     {
       absl::MutexLock l(&mu_);
@@ -378,6 +418,11 @@ void JobRunner::HousekeepingLoop() {
       if (stopping_) return;
     }
     const int64_t now = SteadyMs();
+    if (now >= next_notify) {
+      // Watchers of jobs this process does not run look at the store.
+      next_notify = now + kWatchStoreIntervalMs;
+      NotifySubscribers();
+    }
     if (now >= next_persist) {
       next_persist = now + options_.progress_persist_interval_ms;
       for (const auto& r : RunningJobs()) {

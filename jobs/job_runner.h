@@ -126,6 +126,17 @@ class JobRunner {
   absl::Status Watch(const std::string& id, const std::function<bool(const JobUpdate&)>& send,
                      const std::function<bool()>& cancelled = {});
 
+  // Push form of Watch, for callback watchers: `notify` is called after
+  // every update published in this process and every 250 ms (so a watcher
+  // also sees what another replica wrote to the store), from
+  // the runner's threads and with none of its locks held; it must be cheap
+  // and then ask Snapshot. Unsubscribe returns once no call of `notify` runs
+  // or will run. Thread-safe.
+  uint64_t Subscribe(std::function<void()> notify);
+  void Unsubscribe(uint64_t id);
+  // Calls every subscriber now (e.g. so watchers see a shutdown).
+  void NotifySubscribers();
+
   JobStore* store() const { return store_; }
   const JobRunnerOptions& options() const { return options_; }
 
@@ -147,6 +158,16 @@ class JobRunner {
 
   JobStore* const store_;
   const WorkFn work_;
+  // The Subscribe callbacks: each with its own mutex, so Unsubscribe can
+  // wait out a running call.
+  struct Subscriber {
+    explicit Subscriber(std::function<void()> n) : notify(std::move(n)) {}
+    absl::Mutex mu;
+    std::function<void()> notify ABSL_GUARDED_BY(mu);
+  };
+  absl::Mutex subs_mu_;
+  uint64_t next_sub_ ABSL_GUARDED_BY(subs_mu_) = 0;
+  std::map<uint64_t, std::shared_ptr<Subscriber>> subs_ ABSL_GUARDED_BY(subs_mu_);
   // Stopped by Shutdown after the grace period; each job's StopSource is
   // linked to it, so one request stops every running job.
   StopSource shutdown_stop_;

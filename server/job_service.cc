@@ -28,7 +28,7 @@ std::string ClientFromPeer(const std::string& peer) {
 // The request's log line (LogRequest, the one format of palletd's RPCs).
 class RequestLine {
  public:
-  RequestLine(const char* rpc, grpc::ServerContext* context)
+  RequestLine(const char* rpc, grpc::ServerContextBase* context)
       : rpc_(rpc), context_(context), start_(std::chrono::steady_clock::now()) {}
   std::string& fields() { return log_.fields; }
   grpc::Status Done(const absl::Status& status) {
@@ -42,7 +42,7 @@ class RequestLine {
 
  private:
   const char* rpc_;
-  grpc::ServerContext* context_;
+  grpc::ServerContextBase* context_;
   std::chrono::steady_clock::time_point start_;
   RequestLog log_;
 };
@@ -101,6 +101,9 @@ JobServiceImpl::~JobServiceImpl() {
 
 void JobServiceImpl::Shutdown(std::chrono::milliseconds grace) {
   shutting_down_ = true;
+  // Every watch pumps: those not writing end now (UNAVAILABLE), the others
+  // after their write.
+  runner_->NotifySubscribers();
   runner_->Shutdown(absl::FromChrono(grace));
 }
 
@@ -166,31 +169,112 @@ grpc::Status JobServiceImpl::GetJob(grpc::ServerContext* context, const v1::GetJ
   }, response);
 }
 
-grpc::Status JobServiceImpl::WatchJob(grpc::ServerContext* context,
-                                      const v1::WatchJobRequest* request,
-                                      grpc::ServerWriter<v1::JobEvent>* writer) {
-  RequestLine line("WatchJob", context);
-  absl::StrAppend(&line.fields(), " job_id=", request->job_id());
-  absl::Status status = CheckJobId(request->job_id());
-  int events = 0;
-  JobState last = JobState::kQueued;
-  if (status.ok()) {
-    status = runner_->Watch(
-        request->job_id(),
-        [&](const JobUpdate& update) {
-          ++events;
-          last = update.state;
-          return writer->Write(ToProto(request->job_id(), update));
-        },
-        [&] { return context->IsCancelled() || shutting_down_.load(); });
+// One WatchJob stream on the callback API: no thread waits for it. Pump()
+// (on the gRPC thread at the start, after each write, and when the runner
+// notifies an update or ticks) writes the job's newest update when it
+// differs from the last one written; the stream ends after the terminal
+// state, when the client leaves, or (UNAVAILABLE) when palletd shuts down.
+class JobServiceImpl::WatchCall final : public grpc::ServerWriteReactor<v1::JobEvent> {
+ public:
+  WatchCall(JobServiceImpl* service, grpc::CallbackServerContext* context, std::string id)
+      : service_(service), line_("WatchJob", context), id_(std::move(id)) {
+    absl::StrAppend(&line_.fields(), " job_id=", id_);
   }
-  if (status.ok() || events > 0) {
-    absl::StrAppend(&line.fields(), " events=", events, " last=", JobStateName(last));
+
+  void Start() {
+    if (absl::Status s = CheckJobId(id_); !s.ok()) return End(s);
+    {
+      // Under mu_, so a notification cannot end the call (and OnDone read
+      // subscription_) before the id is stored.
+      absl::MutexLock l(&mu_);
+      subscription_ = service_->runner_->Subscribe([this] { Pump(); });
+    }
+    Pump();
   }
-  if (absl::IsCancelled(status) && shutting_down_) {
-    status = absl::UnavailableError("palletd is shutting down; watch again after the restart");
+
+  void Pump() {
+    absl::MutexLock l(&mu_);
+    if (writing_ || ended_) return;
+    absl::StatusOr<JobUpdate> update = service_->runner_->Snapshot(id_);
+    if (!update.ok()) return EndLocked(update.status());
+    if (sent_ && SameUpdate(*update, last_)) {
+      if (service_->shutting_down_) {
+        EndLocked(absl::UnavailableError("palletd is shutting down; watch again after the restart"));
+      }
+      return;
+    }
+    last_ = *update;
+    sent_ = true;
+    ++events_;
+    event_ = ToProto(id_, last_);
+    writing_ = true;
+    StartWrite(&event_);
   }
-  return line.Done(status);
+
+  void OnWriteDone(bool ok) override {
+    {
+      absl::MutexLock l(&mu_);
+      writing_ = false;
+      if (!ok || cancelled_) return EndLocked(absl::CancelledError("watcher left"));
+      if (IsTerminal(last_.state)) return EndLocked(absl::OkStatus());
+    }
+    Pump();
+  }
+
+  void OnCancel() override {
+    absl::MutexLock l(&mu_);
+    cancelled_ = true;
+    if (!writing_) EndLocked(absl::CancelledError("watcher left"));
+  }
+
+  // gRPC calls it after Finish, from its own thread, never inside Finish.
+  void OnDone() override {
+    uint64_t subscription = 0;
+    {
+      absl::MutexLock l(&mu_);
+      subscription = subscription_;
+    }
+    // After this no notification runs Pump on this object.
+    if (subscription) service_->runner_->Unsubscribe(subscription);
+    delete this;
+  }
+
+ private:
+  static bool SameUpdate(const JobUpdate& a, const JobUpdate& b) {
+    return a.state == b.state && a.progress == b.progress && a.error == b.error;
+  }
+  void End(const absl::Status& status) {
+    absl::MutexLock l(&mu_);
+    EndLocked(status);
+  }
+  void EndLocked(const absl::Status& status) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (ended_) return;
+    ended_ = true;
+    if (status.ok() || events_ > 0) {
+      absl::StrAppend(&line_.fields(), " events=", events_, " last=", JobStateName(last_.state));
+    }
+    Finish(line_.Done(status));
+  }
+
+  JobServiceImpl* service_;
+  RequestLine line_;
+  const std::string id_;
+  absl::Mutex mu_;
+  uint64_t subscription_ ABSL_GUARDED_BY(mu_) = 0;
+  bool writing_ ABSL_GUARDED_BY(mu_) = false;
+  bool ended_ ABSL_GUARDED_BY(mu_) = false;
+  bool cancelled_ ABSL_GUARDED_BY(mu_) = false;
+  bool sent_ ABSL_GUARDED_BY(mu_) = false;
+  int events_ ABSL_GUARDED_BY(mu_) = 0;
+  JobUpdate last_ ABSL_GUARDED_BY(mu_);
+  v1::JobEvent event_ ABSL_GUARDED_BY(mu_);
+};
+
+grpc::ServerWriteReactor<v1::JobEvent>* JobServiceImpl::WatchJob(
+    grpc::CallbackServerContext* context, const v1::WatchJobRequest* request) {
+  auto* call = new WatchCall(this, context, request->job_id());
+  call->Start();
+  return call;
 }
 
 grpc::Status JobServiceImpl::CancelJob(grpc::ServerContext* context,

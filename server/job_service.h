@@ -9,8 +9,10 @@
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <set>
 
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
 #include "jobs/job_runner.h"
 #include "jobs/job_store.h"
@@ -19,7 +21,8 @@
 
 namespace palletplan::jobs {
 
-class JobServiceImpl final : public v1::JobService::Service {
+class JobServiceImpl final
+    : public v1::JobService::WithCallbackMethod_WatchJob<v1::JobService::Service> {
  public:
   // Opens (or creates) the SQLite store at options.store_path (empty =
   // DefaultStorePath(); its directory is created if missing), re-queues the jobs
@@ -42,8 +45,9 @@ class JobServiceImpl final : public v1::JobService::Service {
                          v1::SubmitJobResponse* response) override;
   grpc::Status GetJob(grpc::ServerContext* context, const v1::GetJobRequest* request,
                       v1::Job* response) override;
-  grpc::Status WatchJob(grpc::ServerContext* context, const v1::WatchJobRequest* request,
-                        grpc::ServerWriter<v1::JobEvent>* writer) override;
+  // On the callback API: a stream that no thread waits for (WatchCall).
+  grpc::ServerWriteReactor<v1::JobEvent>* WatchJob(grpc::CallbackServerContext* context,
+                                                   const v1::WatchJobRequest* request) override;
   grpc::Status CancelJob(grpc::ServerContext* context, const v1::CancelJobRequest* request,
                          v1::Job* response) override;
   grpc::Status ListJobs(grpc::ServerContext* context, const v1::ListJobsRequest* request,
@@ -62,6 +66,7 @@ class JobServiceImpl final : public v1::JobService::Service {
   std::unique_ptr<JobRunner> runner_;
   JobWorkEnv env_;
   std::atomic<bool> shutting_down_{false};
+  class WatchCall;
 };
 
 }  // namespace palletplan::jobs
