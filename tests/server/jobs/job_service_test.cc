@@ -19,6 +19,7 @@
 #include "nlohmann/json.hpp"
 #include "palletplan/v1/jobs.grpc.pb.h"
 #include "api/job_proto.h"
+#include "api/plan_files.h"
 #include "server/job_work.h"
 #include "jobs/sqlite_job_store.h"
 #include "tests/server/jobs/small_order.h"
@@ -44,12 +45,13 @@ class JobServiceTest : public ::testing::Test {
   // `hold_planning` the work waits after its first PLANNING progress until
   // planning_seen_ is notified: WatchJob streams the latest state, not every
   // transition, so a watcher could otherwise miss a phase that lasts 1 ms.
-  void StartService(WorkFn work, bool hold_planning = false) {
+  void StartService(WorkFn work, bool hold_planning = false, app::Limits limits = {}) {
     SqliteStoreOptions so;
     so.path = dir_.File("jobs.db");
     auto store = SqliteJobStore::Open(so);
     ASSERT_TRUE(store.ok()) << store.status();
     JobWorkEnv env;
+    env.limits = limits;
     env.pipeline_defaults.beam.threads = 1;
     env.pipeline_defaults.replay.transport_test = false;
     if (!work) work = MakeJobWork(env);
@@ -298,6 +300,45 @@ TEST_F(JobServiceTest, RealPipelineJobReturnsAVerifiedPlan) {
   EXPECT_EQ(plan.placements_size() + unplaced, 10);
   EXPECT_GT(plan.placements_size(), 0);
   EXPECT_NE(plan.verification().verdict(), v1::NOT_RUN);
+}
+
+// A truss job is checked and run as PlanTruss runs it, given as the typed
+// request too: its options apply (skip_replay), and so does the server's part
+// limit; job_json and request together are refused.
+TEST_F(JobServiceTest, TrussJobTakesTheTypedRequestWithItsOptionsAndTheLimits) {
+  app::Limits limits;
+  limits.max_truss_parts = 30;
+  StartService(nullptr, false, limits);
+  std::ifstream in(std::string(TEST_DATA_DIR) + "/truss/saw-01.json");
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::PlanTrussRequest request;
+  ASSERT_TRUE(ParseJson(text.str(), "saw-01", &request).ok());
+  ASSERT_GT(request.parts_size(), 30);
+  v1::SubmitJobRequest submit;
+  *submit.mutable_job()->mutable_truss()->mutable_request() = request;
+  v1::SubmitJobResponse out;
+  grpc::Status s = DoSubmit(submit, &out);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << s.error_message();
+  EXPECT_THAT(s.error_message(), HasSubstr("job.truss.parts: at most 30 parts"));
+
+  submit.mutable_job()->mutable_truss()->set_job_json(text.str());
+  s = DoSubmit(submit, &out);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(s.error_message(), HasSubstr("exactly one of job_json or request"));
+
+  request.mutable_parts()->DeleteSubrange(30, request.parts_size() - 30);
+  request.clear_truss_ids();
+  request.mutable_options()->set_skip_replay(true);
+  submit.mutable_job()->mutable_truss()->clear_job_json();
+  *submit.mutable_job()->mutable_truss()->mutable_request() = request;
+  ASSERT_TRUE(DoSubmit(submit, &out).ok());
+  auto events = Watch(out.job().job_id());
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED) << events.back().error().message();
+  const nlohmann::json plan =
+      nlohmann::json::parse(Get(out.job().job_id(), true).result().truss().plan_json());
+  for (const auto& bin : plan["bins"]) EXPECT_EQ(bin["verification"]["verdict"], "NOT_RUN");
 }
 
 // A truss job gets the placer's plan with every bin replayed, as PlanTruss
