@@ -1,5 +1,7 @@
 #include "api/option_doc.h"
 
+#include "absl/strings/str_cat.h"
+
 #include "app/pipeline.h"
 #include "physics/replay_options.h"
 #include "planner/beam_search_options.h"
@@ -40,9 +42,10 @@ void Table(const std::string& title, const std::string& message, const OptionTab
   }
   for (const OptionSpec<P>& o : table) {
     if (o.in_api != api) continue;
-    *out += "| `" + std::string(o.name) + "` | ";
-    if (api) *out += *o.flag ? "`--" + std::string(o.flag) + "` | " : " | ";
-    *out += "`" + DefaultText(o) + "` | " + Range(o) + " | " + o.unit + " | " + What(o) + " |\n";
+    absl::StrAppend(out, "| `", o.name, "` | ");
+    if (api) absl::StrAppend(out, *o.flag ? absl::StrCat("`--", o.flag, "` | ") : " | ");
+    absl::StrAppend(out, "`", DefaultText(o), "` | ", Range(o), " | ", o.unit, " | ", What(o),
+                    " |\n");
   }
 }
 
