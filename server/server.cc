@@ -9,7 +9,7 @@
 #include "grpcpp/security/server_credentials.h"
 #include "grpcpp/server_builder.h"
 #include "planner/status.h"
-#include "server/address.h"
+#include "api/address.h"
 #include "spdlog/spdlog.h"
 
 namespace palletplan {
@@ -82,6 +82,9 @@ void PalletServer::Shutdown(std::chrono::milliseconds grace) {
     pool_->Close();
     server_->Shutdown(std::chrono::system_clock::now() + grace);
     server_->Wait();
+    // A call finishes from its worker (unary_call.h): the task ends just
+    // after the call does.
+    pool_->WaitIdle();
     registry_.RunShutdownHooks();
     spdlog::info("palletd stopped");
   });

@@ -1,6 +1,6 @@
 // PlanTruss through palletd: an in-process server on 127.0.0.1:0 and the
 // generated client. The saw file is read as the canonical protobuf JSON of
-// PlanTrussRequest (so FORMATS.md's truss job and the proto agree), the plan
+// PlanTrussRequest (so docs/FORMATS.md's truss job and the proto agree), the plan
 // must equal the in-process placer's, and every bin replays STABLE.
 #include <gtest/gtest.h>
 
@@ -12,7 +12,7 @@
 #include "palletplan/v1/truss.grpc.pb.h"
 #include "planner/truss/truss_json.h"
 #include "planner/truss/truss_placer.h"
-#include "server/plan_files.h"
+#include "api/plan_files.h"
 #include "server/server.h"
 #include "server/server_options.h"
 
@@ -133,7 +133,7 @@ TEST_F(TrussServiceTest, InvalidJobsNameThePartAndTheServerStaysUp) {
       {[](v1::PlanTrussRequest* r) { r->mutable_bins()->set_min_inside_fraction(2); },
        "bins.min_inside_fraction: must be in (0, 1], got 2"},
       {[](v1::PlanTrussRequest* r) { r->mutable_options()->set_chord_lane_mm(-1); },
-       "options.chord_lane_mm: must be a finite number >= 0, got -1"},
+       "options.chord_lane_mm: must be in [0, 100000], got -1"},
   };
   const v1::PlanTrussRequest good = Saw06();
   for (const Case& c : cases) {
