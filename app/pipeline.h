@@ -58,7 +58,7 @@ struct PipelineOptions {
   // then always buildable by `robot`. SCHUSTER: a drop filter (overrides
   // beam.drop_filter); LOOKAHEAD: the loading order is built as it plans
   // (beam.loading_robot).
-  bool robot_constraint = false;
+  bool robot_constraint = true;
   // Wall-clock limit of a plan pallet operation (app/plan_pallet.h), s,
   // 0 = none: when it is reached the planning returns its best plan so far.
   // PlanAndVerify itself does not read it (its stop token does the stopping).

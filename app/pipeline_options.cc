@@ -29,8 +29,8 @@ OptionTable<P> MakeTable() {
                     {"top-front", "ROBOT_TOP_FRONT", static_cast<int>(RobotModel::kTopFront),
                      "top and front only (H_Y, §4)"}}),
       Opt<&P::robot_constraint>("robot_constraint", "robot-constraint",
-                                "robot-packability for robot_model as a hard constraint on drops")
-          .ZeroIsDefault(),
+                                "robot-packability for robot_model as a hard constraint: every "
+                                "plan has a loading order that robot can build"),
   };
 }
 

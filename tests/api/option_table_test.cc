@@ -104,15 +104,17 @@ void ExpectRowsCoverMessage(const google::protobuf::Message& m,
 }
 
 TEST(OptionTable, EveryOptionFieldOfTheProtoHasARow) {
+  // PlanOptions holds the planner's and the pipeline's options: each table
+  // covers what the other does not.
+  auto names = [](const auto& table) {
+    std::set<std::string> out = {"replay"};
+    for (const auto& row : table) out.insert(row.name);
+    return out;
+  };
   ExpectRowsCoverMessage<BeamSearchParams>(v1::PlanOptions(), {&BeamSearchOptions()},
-                                           {"replay", "time_limit_s", "verify", "robot_model",
-                                            "robot_constraint", "replan_unstable"});
-  ExpectRowsCoverMessage<PipelineOptions>(
-      v1::PlanOptions(), {&PipelineOptionTable()},
-      {"replay", "k_max", "k_step", "k_fixed", "resolution_mm", "height_tolerance_mm",
-       "w_base_supports", "w_sides_supported", "w_surface_support", "w_base_height", "w_volume",
-       "base_support_min_fraction", "w_density", "support_divisor", "com_margin_fraction",
-       "min_base_support_fraction", "density_bounds", "local_candidates", "sweep_choice"});
+                                           names(PipelineOptionTable()));
+  ExpectRowsCoverMessage<PipelineOptions>(v1::PlanOptions(), {&PipelineOptionTable()},
+                                          names(BeamSearchOptions()));
   ExpectRowsCoverMessage<physics::ReplayParams>(v1::ReplayOptions(), {&physics::ReplayOptions()},
                                                 {});
   ExpectRowsCoverMessage<truss::TrussParams>(v1::TrussOptions(), {&truss::TrussOptions()},
