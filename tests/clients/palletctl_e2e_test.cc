@@ -233,9 +233,11 @@ TEST_F(PalletctlTest, UnreadableOrderFileExitsInvalidInputNamingTheFile) {
 }
 
 TEST_F(PalletctlTest, FlagsOverrideOrderOptions) {
-  // The file asks for k_fixed 6 and verification; the flags say k 1, none.
+  // The file asks for SCHUSTER with k_fixed 6 and verification; the flags
+  // say k 1, none.
   absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(kOrder);
   ASSERT_TRUE(order.ok());
+  order->mutable_options()->set_algorithm(v1::ALGORITHM_SCHUSTER);
   order->mutable_options()->set_k_fixed(6);
   order->mutable_options()->set_verify(true);
   const std::string path = dir_ + "/order.json";
