@@ -33,6 +33,11 @@ struct Best {
   }
 };
 
+// A variant whose best value trails the leader's by more than this after a
+// width is dropped (value units: a share of the load space, plus eq. (1)
+// weighted).
+constexpr double kRaceMargin = 0.005;
+
 // Runs fn(i) for i in [0, n) on `threads` threads.
 template <typename Fn>
 void ParallelFor(int n, int threads, Fn&& fn) {
@@ -146,6 +151,8 @@ Plan PlanLookahead(const Order& order, const BeamSearchParams& params, StopToken
                                          : static_cast<int>(std::thread::hardware_concurrency());
   const int64_t budget = params.search_effort_m * 1'000'000;
   int64_t effort = 0;
+  // The best finished stack of each variant, and of all of them.
+  std::vector<Best> bests(variants);
   Best best;
   StopReason stopped = StopReason::kNone;
 
@@ -158,13 +165,18 @@ Plan PlanLookahead(const Order& order, const BeamSearchParams& params, StopToken
     progress({w, iteration, static_cast<int>(best.state->cases().size()), best.value, runs_done,
               runs_total});
   };
+  auto merge = [&](int v) {
+    if (bests[v].finished && (!best.finished || bests[v].value > best.value)) best = bests[v];
+  };
   // Width 1 is the greedy completion of the empty pallet.
   std::vector<int64_t> last_run(variants, 0);
+  std::vector<bool> racing(variants, true);
   for (int v = 0; v < variants && stopped == StopReason::kNone; ++v) {
     State greedy(*contexts[v]);
     const int64_t before = effort;
     if (greedy.Complete(*contexts[v], effort, stop)) {
-      best.Offer(*contexts[v], greedy, 1);
+      bests[v].Offer(*contexts[v], greedy, 1);
+      merge(v);
     } else {
       stopped = stop.Poll();
       if (!best.state) best.state = std::move(greedy);  // a partial stack: nothing finished
@@ -174,19 +186,25 @@ Plan PlanLookahead(const Order& order, const BeamSearchParams& params, StopToken
   }
   report(1, 0);
   for (int w : widths) {
+    // A variant that trails the best by more than kRaceMargin gets no more
+    // budget: the rest goes to the ones that lead.
+    for (int v = 0; v < variants; ++v)
+      racing[v] = racing[v] && bests[v].finished && bests[v].value >= best.value - kRaceMargin;
     for (int v = 0; v < variants; ++v) {
       if (stopped != StopReason::kNone || effort >= budget) break;
+      if (!racing[v]) continue;
       // A run of twice the width costs about four times the last: start one
       // only while at least twice the last is left (Exhausted() cuts it).
       if (effort + 2 * last_run[v] > budget) continue;
       const int64_t before = effort;
       const Context& ctx = *contexts[v];
-      LookaheadScheme scheme(ctx, w, threads, budget, effort, best, stop);
+      LookaheadScheme scheme(ctx, w, threads, budget, effort, bests[v], stop);
       BeamResult<State> r = BeamSearch(scheme, State(ctx), w, stop,
                                        [&](int iteration, const std::vector<State>&) {
                                          report(w, iteration);
                                        });
-      if (r.best_finished) best.Offer(ctx, *r.best_finished, w);
+      if (r.best_finished) bests[v].Offer(ctx, *r.best_finished, w);
+      merge(v);
       stopped = r.stopped;
       last_run[v] = effort - before;
       ++runs_done;

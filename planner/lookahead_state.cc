@@ -273,6 +273,7 @@ void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out,
   const BeamSearchParams& params = pb.params;
   const TopSurface::Face t = surface_.faces()[surface_.Lowest()];
   const int64_t z = t.z, room = pal.max_load_height_mm - z;
+  if (!SomethingMayFit(ctx, t)) return;
   thread_local Corners corner_set;
   corner_set.Build(surface_, t);
   const Staircase* corners = corner_set.st;
@@ -408,6 +409,43 @@ void State::Candidates(const Context& ctx, int limit, std::vector<Move>& out,
     if (limit > 0 && static_cast<int>(unique.size()) > limit) unique.resize(limit);
   }
   out = std::move(unique);
+}
+
+bool State::SomethingMayFit(const Context& ctx, const TopSurface::Face& t) const {
+  // A block at a corner of t covers the unit row and column at that corner,
+  // so it is no longer than the free run along each (the deck's edge or the
+  // first higher face). Corners: (x0, y0), (x1, y0), (x0, y1), (x1, y1).
+  int64_t run_x[4] = {surface_.length() - t.x0, t.x1, surface_.length() - t.x0, t.x1};
+  int64_t run_y[4] = {surface_.width() - t.y0, surface_.width() - t.y0, t.y1, t.y1};
+  for (const TopSurface::Face& f : surface_.faces()) {
+    if (f.z <= t.z) continue;
+    const bool row0 = f.y0 <= t.y0 && t.y0 < f.y1, row1 = f.y0 < t.y1 && t.y1 <= f.y1;
+    const bool col0 = f.x0 <= t.x0 && t.x0 < f.x1, col1 = f.x0 < t.x1 && t.x1 <= f.x1;
+    if (f.x0 >= t.x0) {  // to the right of the left corners
+      if (row0) run_x[0] = std::min(run_x[0], f.x0 - t.x0);
+      if (row1) run_x[2] = std::min(run_x[2], f.x0 - t.x0);
+    }
+    if (f.x1 <= t.x1) {  // to the left of the right corners
+      if (row0) run_x[1] = std::min(run_x[1], t.x1 - f.x1);
+      if (row1) run_x[3] = std::min(run_x[3], t.x1 - f.x1);
+    }
+    if (f.y0 >= t.y0) {  // in front of the back corners
+      if (col0) run_y[0] = std::min(run_y[0], f.y0 - t.y0);
+      if (col1) run_y[1] = std::min(run_y[1], f.y0 - t.y0);
+    }
+    if (f.y1 <= t.y1) {  // behind the front corners
+      if (col0) run_y[2] = std::min(run_y[2], t.y1 - f.y1);
+      if (col1) run_y[3] = std::min(run_y[3], t.y1 - f.y1);
+    }
+  }
+  const Problem& pb = ctx.problem();
+  const int64_t room = pb.order->pallet.max_load_height_mm - t.z;
+  for (const Orientation& o : pb.orientations) {
+    if (remaining_[o.type] == 0 || o.sz > room) continue;
+    for (int c = 0; c < 4; ++c)
+      if (o.sx <= run_x[c] && o.sy <= run_y[c]) return true;
+  }
+  return false;
 }
 
 double State::MeanSupport(const Context& ctx, const Move& m, int64_t& effort) const {

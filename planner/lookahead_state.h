@@ -152,6 +152,10 @@ class State {
   // counting as one), from the faces under its bottom layer and the layers
   // of its own.
   double MeanSupport(const Context& ctx, const Move& m, int64_t& effort) const;
+  // A quick test before the candidates of face t are sized: false when no
+  // case left can fit at any of t's corners (then none of Candidates' moves
+  // could either).
+  bool SomethingMayFit(const Context& ctx, const TopSurface::Face& t) const;
   bool Check(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
              int64_t& effort) const;
   void Commit(const Context& ctx, const std::vector<BlockCase>& block, Pending& p,
