@@ -47,7 +47,7 @@ enum class DensityBounds {
   // The pallet's length x width x the height of the stack: the share of the
   // pallet used up to the stack's top. A stack that grows along the deck is
   // not penalised for leaving the corner, so large boxes go down first and
-  // the deck is covered before the stack grows up (docs/PLANNER.md: on
+  // the deck is covered before the stack grows up (docs/PLANNER-SCHUSTER.md: on
   // set-s2 and br this packs denser; on synthetic-s1 the paper's is better).
   kPallet,
 };
@@ -63,7 +63,7 @@ enum class LocalCandidates {
   kPerState,
   // Every map's k_local best are children (k_local per case type and
   // orientation); the global score alone chooses the box type. Kept for
-  // comparison (docs/PLANNER.md).
+  // comparison (docs/PLANNER-SCHUSTER.md).
   kPerMap,
 };
 
@@ -72,7 +72,7 @@ enum class SweepChoice {
   // The best GlobalScore, eq. (1): the search's own measure (the default).
   kGlobalScore,
   // The most box volume on the pallet (ties: the better GlobalScore). More
-  // goods per pallet, usually with less support (docs/PLANNER.md).
+  // goods per pallet, usually with less support (docs/PLANNER-SCHUSTER.md).
   kVolume,
 };
 

@@ -80,7 +80,7 @@ TEST_P(EachAlgorithm, EverythingFitsOnAnEasyOrder) {
   // Eight 600 x 400 x 300 cases on a Euro pallet: two layers' worth. (With
   // LocalCandidates::kPerMap they come out as six: the global score's density
   // against the stack's bounding box prefers a turned third case that blocks
-  // the layer; see docs/PLANNER.md.)
+  // the layer; see docs/PLANNER-SCHUSTER.md.)
   testing::OrderMaker m(1200, 800, 1500);
   m.Add("A", 600, 400, 300, 8, 10);
   const Order order = m.Build();
