@@ -16,6 +16,8 @@ palletplan_library(palletplan_planner DIR planner
     layer_patterns.cc
     robot_access.cc
     lookahead_state.cc
+    lookahead_moves.cc
+    mixed_layer.cc
     lookahead_planner.cc
     unplaced.cc
     order_planner.cc

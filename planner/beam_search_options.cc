@@ -43,6 +43,9 @@ OptionTable<P> MakeTable() {
       Opt<&P::layer_patterns>("layer_patterns", "layer-patterns",
                               "blocks may be layer patterns of one case type in both turns "
                               "(LOOKAHEAD)"),
+      Opt<&P::mixed_layers>("mixed_layers", "mixed-layers",
+                            "moves may put down a layer of cases of several types with one "
+                            "height (LOOKAHEAD)"),
       Opt<&P::max_block_layers>("max_block_layers", "max-block-layers",
                                 "the most layers of cases in one block; 0 = as many as fit "
                                 "(LOOKAHEAD)")

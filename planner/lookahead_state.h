@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "planner/layer_patterns.h"
+#include "planner/mixed_layer.h"
 #include "planner/pallet_state.h"
 #include "planner/robot_access.h"
 #include "planner/statics.h"
@@ -58,6 +59,8 @@ class Context {
 struct Move {
   int orientation = 0;   // of a simple block, or orientation_a of a pattern
   const PatternEntry* pattern = nullptr;  // a layer pattern block, or null
+  // A layer of cases of several types and one height (PackLayer), or null.
+  std::shared_ptr<const std::vector<LayerPiece>> layer;
   bool alternate = false;                 // pattern: odd layers turned 180°
   int nx = 1, ny = 1, nz = 1;             // simple block: cases per axis; pattern: nz layers
   int64_t x = 0, y = 0, z = 0;
@@ -77,6 +80,8 @@ struct BlockCase {
 // The cases of `m` in the order they are put down (layer by layer, each
 // layer from the back left).
 void BlockCases(const Context& ctx, const Move& m, std::vector<BlockCase>& out);
+
+struct Staircase;  // the free space seen from a corner (lookahead_moves.cc)
 
 struct PlacedCase {
   Box box;
@@ -152,6 +157,11 @@ class State {
   // counting as one), from the faces under its bottom layer and the layers
   // of its own.
   double MeanSupport(const Context& ctx, const Move& m, int64_t& effort) const;
+  // Adds the layers of several case types of one height that PackLayer
+  // makes in the largest free rectangle of each corner.
+  void AddMixedLayers(const Context& ctx, const Staircase* corners,
+                      const std::vector<std::pair<int64_t, int64_t>>* maximal, int64_t z,
+                      const int* walls, std::vector<Move>& out) const;
   // A quick test before the candidates of face t are sized: false when no
   // case left can fit at any of t's corners (then none of Candidates' moves
   // could either).

@@ -105,6 +105,10 @@ struct BeamSearchParams {
   // per move), and layer patterns of one case type in both turns.
   bool blocks = true;
   bool layer_patterns = true;
+  // Moves may also put down a layer of cases of several types with one
+  // height (planner/mixed_layer.h). Off by default: measured no gain
+  // (docs/PLANNER.md, "Mixed layers").
+  bool mixed_layers = false;
   // The most layers of cases a block may have (0 = as many as fit).
   int max_block_layers = 0;
   // Also search, side by side with the same budget, with one layer per

@@ -10,6 +10,7 @@ palletplan_test(planner_test
     test_orders.cc
     top_surface_test.cc
     layer_patterns_test.cc
+    mixed_layer_test.cc
     statics_test.cc
     robot_access_test.cc
     lookahead_test.cc

@@ -118,6 +118,18 @@ TEST(Lookahead, PlansPassTheCheckerAndCanBeBuiltByTheRobot) {
   }
 }
 
+TEST(Lookahead, MixedLayersGiveValidPlans) {
+  for (uint64_t seed : {3, 7, 11, 19}) {
+    const Order order = testing::RandomOrder(seed);
+    BeamSearchParams p = Lookahead();
+    p.mixed_layers = true;
+    const Plan plan = PlanPallet(order, p);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_FALSE(plan.placements.empty());
+    ExpectValidPlan(order, plan, p.com_margin_fraction);
+  }
+}
+
 TEST(Lookahead, IdenticalCasesFillThePalletInLayerPatterns) {
   // mpp01: 576 cases of 140 x 130 x 80 on 1040 x 960 x 840. The best layer
   // holds 54 (a grid holds 49), and 10 layers fit: 540 cases, 93.75 %.
