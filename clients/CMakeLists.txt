@@ -34,6 +34,7 @@ set_source_files_properties(
 add_library(palletctl_lib
   palletctl/common.cc
   palletctl/plan_flags.cc
+  palletctl/render_flags.cc
   palletctl/summary.cc
   ${PALLETCTL_HEALTH_OUT}/health.pb.cc
   ${PALLETCTL_HEALTH_OUT}/health.grpc.pb.cc
@@ -42,7 +43,7 @@ add_library(palletplan::palletctl_lib ALIAS palletctl_lib)
 target_include_directories(palletctl_lib PUBLIC ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR})
 target_link_libraries(palletctl_lib PUBLIC
   palletplan::proto palletplan::convert gRPC::grpc++ protobuf::libprotobuf
-  CLI11::CLI11 nlohmann_json::nlohmann_json absl::status)
+  CLI11::CLI11 nlohmann_json::nlohmann_json absl::status palletplan::render_proto)
 
 # Every subcommand is one file named *_command.cc (registered in main.cc).
 file(GLOB PALLETCTL_COMMAND_SOURCES CONFIGURE_DEPENDS

@@ -25,6 +25,8 @@ BUILD_PACKAGES=(
   libsqlite3-dev sqlite3
   nlohmann-json3-dev libcli11-dev
   python3 python3-grpcio python3-grpc-tools grpc-proto
+  librsvg2-dev libjs-three fonts-dejavu-core libxml2-dev
+  chromium  # tests: the 3D page of palletctl render in a real browser
 )
 
 # Shared libraries of the installed binaries (Debian 12 names).
@@ -32,6 +34,7 @@ RUNTIME_PACKAGES=(
   ca-certificates
   libgrpc++1.51 libgrpc29 libprotobuf32 libabsl20220623
   libbullet3.24 libspdlog1.10 libfmt9 libsqlite3-0
+  librsvg2-2 libcairo2 fonts-dejavu-core
 )
 
 mode=build

@@ -36,6 +36,7 @@ namespace palletplan::palletctl {
   X(Health)                   \
   X(Sequence)                 \
   X(Truss)                    \
+  X(Render)                   \
   X(Submit)                   \
   X(Status)                   \
   X(Watch)                    \

@@ -9,6 +9,7 @@
 
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "server/plan_files.h"
@@ -24,6 +25,7 @@ struct PlanArgs {
   std::string order_path;
   std::string plan_path;
   PlanFlags flags;
+  RenderFlags render;  // --render OUT
 };
 
 int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
@@ -48,15 +50,21 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
       return ReportLocalError(global, "cannot write plan", written, kError);
     }
   }
+  if (!args.render.path.empty()) {
+    const int drawn = WritePlanPicture(global, args.render, {response.plan()}, &*request);
+    if (drawn != kOk) return drawn;
+  }
   const ExitCode code = ExitCodeForPlan(response.plan());
   if (global.json) {
     nlohmann::json out = PlanSummaryJson(response.plan(), call_s);
     out["plan_file"] = args.plan_path;
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintPlanSummary(std::cout, response.plan(), call_s);
     if (!args.plan_path.empty()) std::cout << "plan file:      " << args.plan_path << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -74,6 +82,7 @@ Command RegisterPlanCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("-o,--output", args->plan_path,
                   "plan file to write (a palletplan.v1.Plan in JSON); none = not written");
   args->flags.AddTo(sub);
+  args->render.AddPathTo(sub, "--render", "also draw the plan: OUT.svg, OUT.png or OUT.html");
   return {sub, [&global, args] { return RunPlan(global, *args); }};
 }
 

@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "clients/palletctl/common.h"
+#include "clients/palletctl/render_flags.h"
 #include "palletplan/v1/truss.grpc.pb.h"
 #include "server/plan_files.h"
 
@@ -29,6 +30,7 @@ struct TrussArgs {
   bool skip_replay = false;
   std::string web_order;  // "", STACK_FIRST, FLOOR_FIRST
   int buffer_capacity = -1;
+  RenderFlags render;  // --render OUT
 };
 
 std::string Pct(double f) {
@@ -68,6 +70,9 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
       return ReportLocalError(global, "cannot write plan", written, kError);
     }
   }
+  if (!args.render.path.empty()) {
+    if (const int drawn = WriteTrussPicture(global, args.render, plan, &request); drawn != kOk) return drawn;
+  }
   int in_bin = 0, in_buffer = 0, not_placed = 0;
   for (const v1::TrussPartPlacement& p : plan.parts()) {
     in_bin += p.status() == v1::IN_BIN;
@@ -86,6 +91,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
                           {"in_bin", in_bin},             {"in_buffer", in_buffer},
                           {"not_placed", not_placed},     {"call_s", call_s},
                           {"plan_file", args.plan_path},  {"exit_code", static_cast<int>(code)}};
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     nlohmann::json bins = nlohmann::json::array();
     for (const v1::TrussBin& b : plan.bins()) {
       bins.push_back({{"truss_id", b.truss_id()},
@@ -124,6 +130,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
   std::cout << "buffer:      " << plan.buffer_events_size() << " events, at most "
             << plan.max_buffer_occupancy() << " parts at once\n";
   std::printf("time:        %.3f s (placement %.4f s)\n", call_s, plan.runtime_s());
+  if (!args.render.path.empty()) std::cout << "picture:     " << args.render.path << "\n";
   return code;
 }
 
@@ -143,6 +150,7 @@ Command RegisterTrussCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--buffer-capacity", args->buffer_capacity,
                   "buffer bin size in parts (0 = unlimited)")
       ->check(NonNegative());
+  args->render.AddPathTo(sub, "--render", "also draw every bin: OUT.svg, OUT.png or OUT.html");
   return {sub, [&global, args] { return RunTruss(global, *args); }};
 }
 

@@ -10,6 +10,7 @@
 
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "server/plan_files.h"
@@ -26,6 +27,7 @@ struct VerifyArgs {
   std::string order_path;
   std::string report_path;
   PlanFlags flags;
+  RenderFlags render;  // --render OUT
 };
 
 int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
@@ -52,13 +54,17 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (!status.ok()) return ReportRpcError(global, "VerifyPlan", status);
 
+  // The plan as given, with this report as its verification.
+  v1::Plan verified = request.plan();
+  *verified.mutable_verification() = response.verification();
   if (!args.report_path.empty()) {
-    // The plan as given, with this report as its verification.
-    v1::Plan verified = request.plan();
-    *verified.mutable_verification() = response.verification();
     if (absl::Status written = WriteJsonFile(args.report_path, verified); !written.ok()) {
       return ReportLocalError(global, "cannot write plan", written, kError);
     }
+  }
+  if (!args.render.path.empty()) {
+    const int drawn = WritePlanPicture(global, args.render, {verified}, &request.order());
+    if (drawn != kOk) return drawn;
   }
   ExitCode code = ExitCodeForVerification(response.verification());
   if (response.violations_size() > 0) code = kNotStable;
@@ -67,11 +73,13 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
     out["violations"] = nlohmann::json(std::vector<std::string>(response.violations().begin(),
                                                                response.violations().end()));
     out["plan_file"] = args.plan_path;
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintVerificationSummary(std::cout, response.verification(), request.plan(), call_s);
     for (const std::string& v : response.violations()) std::cout << "violates order: " << v << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -91,6 +99,7 @@ Command RegisterVerifyCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("-o,--output", args->report_path,
                   "write the plan with this verification to this file");
   args->flags.AddReplayTo(sub);
+  args->render.AddPathTo(sub, "--render", "also draw the plan with this replay: OUT.svg, OUT.png or OUT.html");
   return {sub, [&global, args] { return RunVerify(global, *args); }};
 }
 

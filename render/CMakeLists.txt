@@ -1,0 +1,56 @@
+# Pictures of plans (render/render.h): SVG, PNG (librsvg + cairo) and a
+# self-contained three.js page.
+#   palletplan::render        the renderer; planner domain types in, bytes out
+#   palletplan::render_proto  scenes from the API's messages (from_proto.h)
+#   palletplan::headless_chromium  drives Debian's chromium over the DevTools
+#                             protocol, for the page's tests and benchmark
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RSVG REQUIRED IMPORTED_TARGET librsvg-2.0 cairo)
+
+# The page inlines three.js and OrbitControls from Debian's libjs-three.
+set(PALLETPLAN_THREE_DIR /usr/share/javascript/three)
+set(PALLETPLAN_THREE_JS ${PALLETPLAN_THREE_DIR}/three.min.js)
+set(PALLETPLAN_ORBIT_CONTROLS_JS ${PALLETPLAN_THREE_DIR}/examples/js/controls/OrbitControls.js)
+foreach(f ${PALLETPLAN_THREE_JS} ${PALLETPLAN_ORBIT_CONTROLS_JS})
+  if(NOT EXISTS ${f})
+    message(FATAL_ERROR "render: ${f} is missing: install Debian's libjs-three (scripts/install-deps.sh)")
+  endif()
+endforeach()
+set(PALLETPLAN_PAGE_JS ${CMAKE_CURRENT_SOURCE_DIR}/page/page.js)
+set(PALLETPLAN_PAGE_CSS ${CMAKE_CURRENT_SOURCE_DIR}/page/page.css)
+
+add_library(palletplan_render
+  assets.cc
+  colours.cc
+  html_page.cc
+  painter.cc
+  pallet_svg.cc
+  png.cc
+  render.cc
+  support.cc
+  svg.cc
+  truss_svg.cc
+)
+add_library(palletplan::render ALIAS palletplan_render)
+target_include_directories(palletplan_render PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(palletplan_render
+  PUBLIC palletplan::planner palletplan::truss absl::status absl::statusor
+  PRIVATE PkgConfig::RSVG nlohmann_json::nlohmann_json)
+set_source_files_properties(assets.cc PROPERTIES
+  COMPILE_DEFINITIONS "PALLETPLAN_THREE_JS=\"${PALLETPLAN_THREE_JS}\";PALLETPLAN_ORBIT_CONTROLS_JS=\"${PALLETPLAN_ORBIT_CONTROLS_JS}\";PALLETPLAN_PAGE_JS=\"${PALLETPLAN_PAGE_JS}\";PALLETPLAN_PAGE_CSS=\"${PALLETPLAN_PAGE_CSS}\""
+  OBJECT_DEPENDS "${PALLETPLAN_THREE_JS};${PALLETPLAN_ORBIT_CONTROLS_JS};${PALLETPLAN_PAGE_JS};${PALLETPLAN_PAGE_CSS}")
+
+if(TARGET palletplan::proto)
+  add_library(palletplan_render_proto from_proto.cc)
+  add_library(palletplan::render_proto ALIAS palletplan_render_proto)
+  target_link_libraries(palletplan_render_proto
+    PUBLIC palletplan::render palletplan::proto absl::statusor
+    PRIVATE absl::strings)
+endif()
+
+add_library(palletplan_headless_chromium testing/headless_chromium.cc)
+add_library(palletplan::headless_chromium ALIAS palletplan_headless_chromium)
+target_include_directories(palletplan_headless_chromium PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(palletplan_headless_chromium
+  PUBLIC absl::status absl::statusor nlohmann_json::nlohmann_json
+  PRIVATE absl::strings)

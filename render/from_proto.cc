@@ -1,0 +1,220 @@
+#include "render/from_proto.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <numeric>
+
+#include "absl/strings/str_cat.h"
+#include "planner/status.h"
+
+namespace palletplan::render {
+namespace {
+
+constexpr double kMaxMm = 1e9;  // a kilometre and more: not a drawing
+
+absl::Status CheckSize(const std::string& field, double v) {
+  if (!std::isfinite(v) || v <= 0 || v > kMaxMm) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": must be finite and > 0, got ", v));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status CheckPosition(const std::string& field, double v) {
+  if (!std::isfinite(v) || std::abs(v) > kMaxMm) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ": must be finite, got ", v));
+  }
+  return absl::OkStatus();
+}
+
+int64_t Mm(double v) { return std::llround(v); }
+
+Verdict VerdictOf(int v) {
+  return v == v1::STABLE ? Verdict::kStable : v == v1::UNSTABLE ? Verdict::kUnstable : Verdict::kNotRun;
+}
+
+ApproachSide ApproachOf(int a) {
+  switch (a) {
+    case v1::APPROACH_FRONT_RIGHT: return ApproachSide::kFrontRight;
+    case v1::APPROACH_FRONT_LEFT: return ApproachSide::kFrontLeft;
+    case v1::APPROACH_BACK_RIGHT: return ApproachSide::kBackRight;
+    case v1::APPROACH_BACK_LEFT: return ApproachSide::kBackLeft;
+    case v1::APPROACH_FRONT: return ApproachSide::kFront;
+    default: return ApproachSide::kUnknown;
+  }
+}
+
+std::optional<RobotModel> RobotOf(int m) {
+  switch (m) {
+    case v1::ROBOT_ONE_SIDED: return RobotModel::kOneSided;
+    case v1::ROBOT_MULTI_SIDED: return RobotModel::kMultiSided;
+    case v1::ROBOT_TOP_FRONT: return RobotModel::kTopFront;
+    default: return std::nullopt;
+  }
+}
+
+}  // namespace
+
+absl::StatusOr<PalletScene> PalletSceneFromProto(const v1::Plan& plan,
+                                                 const v1::PlanPalletRequest* order,
+                                                 const std::string& title) {
+  PalletScene scene;
+  scene.title = title.empty() ? plan.order_id() : title;
+  const v1::Pallet& pallet =
+      plan.has_pallet() || order == nullptr ? plan.pallet() : order->pallet();
+  RETURN_IF_ERROR(CheckSize("pallet.length_mm", pallet.length_mm()));
+  RETURN_IF_ERROR(CheckSize("pallet.width_mm", pallet.width_mm()));
+  scene.pallet.length_mm = static_cast<int64_t>(std::floor(pallet.length_mm()));
+  scene.pallet.width_mm = static_cast<int64_t>(std::floor(pallet.width_mm()));
+  scene.pallet.max_load_height_mm =
+      std::isfinite(pallet.max_load_height_mm()) && pallet.max_load_height_mm() > 0
+          ? static_cast<int64_t>(std::floor(std::min(pallet.max_load_height_mm(), kMaxMm)))
+          : 0;
+  scene.pallet.max_load_weight_g = std::llround(pallet.max_load_weight_kg() * 1000);
+
+  std::map<std::string, int64_t> grams;  // per sku, from the order
+  if (order != nullptr) {
+    for (const v1::Item& item : order->items()) {
+      CaseType c;
+      c.sku = item.sku();
+      c.length_mm = Mm(item.length_mm());
+      c.width_mm = Mm(item.width_mm());
+      c.height_mm = Mm(item.height_mm());
+      c.weight_g = std::llround(item.weight_kg() * 1000);
+      c.quantity = item.quantity();
+      scene.case_types.push_back(c);
+      grams[c.sku] = c.weight_g;
+    }
+  }
+
+  const int n = plan.placements_size();
+  std::vector<int> order_of(n);  // sorted position -> index in the file
+  std::iota(order_of.begin(), order_of.end(), 0);
+  const bool all_zero = std::all_of(plan.placements().begin(), plan.placements().end(),
+                                    [](const v1::Placement& p) { return p.seq() == 0; });
+  if (!all_zero) {
+    std::stable_sort(order_of.begin(), order_of.end(), [&](int a, int b) {
+      return plan.placements(a).seq() < plan.placements(b).seq();
+    });
+  }
+  int64_t top = 0;
+  for (int k = 0; k < n; ++k) {
+    const int i = order_of[k];
+    const v1::Placement& p = plan.placements(i);
+    const std::string f = absl::StrCat("placements[", i, "].");
+    RETURN_IF_ERROR(CheckPosition(f + "x_mm", p.x_mm()));
+    RETURN_IF_ERROR(CheckPosition(f + "y_mm", p.y_mm()));
+    RETURN_IF_ERROR(CheckPosition(f + "z_mm", p.z_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_x_mm", p.size_x_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_y_mm", p.size_y_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_z_mm", p.size_z_mm()));
+    Placement q;
+    q.seq = all_zero ? k + 1 : p.seq();
+    q.sku = p.sku();
+    q.box = Box{Mm(p.x_mm()), Mm(p.y_mm()), Mm(p.z_mm()), std::max<int64_t>(1, Mm(p.size_x_mm())),
+                std::max<int64_t>(1, Mm(p.size_y_mm())), std::max<int64_t>(1, Mm(p.size_z_mm()))};
+    q.weight_g = p.weight_kg() > 0 && std::isfinite(p.weight_kg()) ? std::llround(p.weight_kg() * 1000)
+                                                                    : grams[p.sku()];
+    q.approach = ApproachOf(p.approach());
+    top = std::max(top, q.box.max_z());
+    scene.placements.push_back(std::move(q));
+  }
+  if (scene.pallet.max_load_height_mm == 0) scene.pallet.max_load_height_mm = std::max<int64_t>(top, 1);
+  scene.robot = RobotOf(plan.robot_model());
+
+  const v1::Verification& v = plan.verification();
+  if (plan.has_verification() &&
+      (v.verdict() != v1::NOT_RUN || v.boxes_size() > 0 || v.first_moved_index() >= 0)) {
+    ReplayMarks marks;
+    marks.verdict = VerdictOf(v.verdict());
+    marks.reason = v.reason();
+    if (v.first_moved_index() >= n) {
+      return absl::InvalidArgumentError(absl::StrCat("verification.first_moved_index: must be < ", n,
+                                                     " (the placements), got ", v.first_moved_index()));
+    }
+    marks.first_moved = std::max(-1, v.first_moved_index());
+    marks.max_displacement_mm = v.max_displacement_mm();
+    marks.max_rotation_deg = v.max_rotation_deg();
+    if (v.boxes_size() > 0) marks.boxes.resize(n);
+    for (int b = 0; b < v.boxes_size(); ++b) {
+      const v1::BoxMotion& m = v.boxes(b);
+      if (m.index() < 0 || m.index() >= n) {
+        return absl::InvalidArgumentError(absl::StrCat("verification.boxes[", b, "].index: must be in [0, ",
+                                                       n, "), got ", m.index()));
+      }
+      marks.boxes[m.index()] = {m.displacement_mm(), m.rotation_deg(), m.moved(), m.fell()};
+    }
+    for (const v1::TransportResult& t : v.transport()) {
+      marks.transport.push_back({t.direction(), t.held_g(), t.reason()});
+    }
+    scene.replay = std::move(marks);
+  }
+  return scene;
+}
+
+absl::StatusOr<TrussScene> TrussSceneFromProto(const v1::TrussPlan& plan,
+                                               const v1::PlanTrussRequest* job) {
+  TrussScene scene;
+  scene.title = plan.job_id().empty() ? "truss plan" : "truss plan " + plan.job_id();
+  RETURN_IF_ERROR(CheckSize("bin_length_mm", plan.bin_length_mm()));
+  RETURN_IF_ERROR(CheckSize("bin_width_mm", plan.bin_width_mm()));
+  scene.bin_length_mm = static_cast<int64_t>(std::floor(plan.bin_length_mm()));
+  scene.bin_width_mm = static_cast<int64_t>(std::floor(plan.bin_width_mm()));
+  if (job != nullptr && job->bins().has_min_inside_fraction()) {
+    const double f = job->bins().min_inside_fraction();
+    if (!(f > 0 && f <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("bins.min_inside_fraction: must be in (0, 1], got ", f));
+    }
+    scene.min_inside_fraction = f;
+  }
+  for (const v1::TrussBin& b : plan.bins()) {
+    TrussBinScene bin;
+    bin.bin = b.bin();
+    bin.slot = b.slot();
+    bin.truss_id = b.truss_id();
+    bin.complete = b.complete();
+    bin.verdict = VerdictOf(b.verification().verdict());
+    bin.reason = b.verification().reason();
+    bin.first_moved_part = b.verification().first_moved_part();
+    bin.max_displacement_mm = b.verification().max_displacement_mm();
+    scene.bins.push_back(std::move(bin));
+  }
+  for (int i = 0; i < plan.parts_size(); ++i) {
+    const v1::TrussPartPlacement& p = plan.parts(i);
+    if (p.status() != v1::IN_BIN) continue;
+    const std::string f = absl::StrCat("parts[", i, "] (", p.part_id(), ").");
+    if (p.bin() < 0 || p.bin() >= static_cast<int>(scene.bins.size())) {
+      return absl::InvalidArgumentError(absl::StrCat(f, "bin: must be in [0, ", scene.bins.size(),
+                                                     "), got ", p.bin()));
+    }
+    RETURN_IF_ERROR(CheckPosition(f + "x_mm", p.x_mm()));
+    RETURN_IF_ERROR(CheckPosition(f + "y_mm", p.y_mm()));
+    RETURN_IF_ERROR(CheckPosition(f + "z_mm", p.z_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_x_mm", p.size_x_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_y_mm", p.size_y_mm()));
+    RETURN_IF_ERROR(CheckSize(f + "size_z_mm", p.size_z_mm()));
+    TrussPartScene part;
+    part.part_id = p.part_id();
+    part.label = p.label();
+    part.side = p.side() == v1::RIGHT ? truss::PartSide::kRight : truss::PartSide::kLeft;
+    switch (p.role()) {
+      case v1::TOP_CHORD: part.role = truss::PartRole::kTopChord; break;
+      case v1::BOTTOM_CHORD: part.role = truss::PartRole::kBottomChord; break;
+      case v1::WEB_SIDE: part.role = truss::PartRole::kWebSide; break;
+      default: part.role = truss::PartRole::kWebMiddle; break;
+    }
+    part.seq = p.seq();
+    part.layer = std::max(1, p.layer());
+    part.box = Box{Mm(p.x_mm()), Mm(p.y_mm()), Mm(p.z_mm()), std::max<int64_t>(1, Mm(p.size_x_mm())),
+                   std::max<int64_t>(1, Mm(p.size_y_mm())), std::max<int64_t>(1, Mm(p.size_z_mm()))};
+    scene.bins[p.bin()].parts.push_back(std::move(part));
+  }
+  for (TrussBinScene& bin : scene.bins) {
+    std::stable_sort(bin.parts.begin(), bin.parts.end(),
+                     [](const TrussPartScene& a, const TrussPartScene& b) { return a.seq < b.seq; });
+  }
+  return scene;
+}
+
+}  // namespace palletplan::render

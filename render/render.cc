@@ -1,0 +1,83 @@
+#include "render/render.h"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <cstdio>
+#include <fstream>
+
+#include "render/html_page.h"
+#include "render/panels.h"
+#include "render/png.h"
+
+namespace palletplan::render {
+
+const char* VerdictName(Verdict v) {
+  switch (v) {
+    case Verdict::kNotRun: return "NOT_RUN";
+    case Verdict::kStable: return "STABLE";
+    case Verdict::kUnstable: return "UNSTABLE";
+  }
+  return "NOT_RUN";
+}
+
+absl::StatusOr<Format> FormatFromPath(const std::string& path, const std::string& field) {
+  const size_t dot = path.find_last_of('.');
+  const size_t slash = path.find_last_of('/');
+  std::string ext = dot == std::string::npos || (slash != std::string::npos && dot < slash)
+                        ? ""
+                        : path.substr(dot + 1);
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  if (ext == "svg") return Format::kSvg;
+  if (ext == "png") return Format::kPng;
+  if (ext == "html" || ext == "htm") return Format::kHtml;
+  return absl::InvalidArgumentError(field + ": the extension picks the picture: .svg, .png or .html, got \"" +
+                                    path + "\"");
+}
+
+absl::StatusOr<std::string> RenderPallets(const std::vector<PalletScene>& pallets, Format format,
+                                          const RenderOptions& options) {
+  if (pallets.empty()) return absl::InvalidArgumentError("pallets: nothing to draw");
+  switch (format) {
+    case Format::kSvg: return PalletsSvg(pallets, options);
+    case Format::kPng: return SvgToPng(PalletsSvg(pallets, options));
+    case Format::kHtml: return PalletsHtml(pallets, options);
+  }
+  return absl::InvalidArgumentError("format: unknown");
+}
+
+absl::StatusOr<std::string> RenderTruss(const TrussScene& truss, Format format,
+                                        const RenderOptions& options) {
+  switch (format) {
+    case Format::kSvg: return TrussSvg(truss, options);
+    case Format::kPng: return SvgToPng(TrussSvg(truss, options));
+    case Format::kHtml: return TrussHtml(truss, options);
+  }
+  return absl::InvalidArgumentError("format: unknown");
+}
+
+absl::Status WritePictureFile(const std::string& path, const std::string& bytes) {
+  const std::string tmp = path + ".tmp" + std::to_string(getpid());
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) return absl::PermissionDeniedError(tmp + ": cannot create: " + std::strerror(errno));
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());
+      return absl::DataLossError(path + ": cannot write " + tmp);
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int err = errno;
+    std::remove(tmp.c_str());
+    return absl::PermissionDeniedError(path + ": cannot write: " + std::strerror(err));
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace palletplan::render

@@ -1,0 +1,25 @@
+# render/: the painter against ray casting, the SVG / PNG pictures parsed
+# with libxml2 and cairo, and the 3D page in headless chromium.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(RENDER_TEST REQUIRED IMPORTED_TARGET libxml-2.0 cairo)
+
+add_executable(render_painter_test painter_test.cc)
+target_link_libraries(render_painter_test PRIVATE palletplan::render GTest::gtest_main)
+gtest_discover_tests(render_painter_test DISCOVERY_TIMEOUT 30)
+
+if(TARGET palletplan::render_proto AND TARGET palletplan::convert)
+  add_executable(render_picture_test picture_test.cc picture_checks.cc)
+  target_link_libraries(render_picture_test PRIVATE palletplan::render_proto palletplan::convert
+    PkgConfig::RENDER_TEST GTest::gtest_main)
+  target_compile_definitions(render_picture_test PRIVATE
+    PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}" PALLETPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(render_picture_test DISCOVERY_TIMEOUT 30)
+
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/page_test.cc)
+  add_executable(render_page_test page_test.cc picture_checks.cc)
+  target_link_libraries(render_page_test PRIVATE palletplan::render_proto palletplan::convert
+    palletplan::headless_chromium PkgConfig::RENDER_TEST GTest::gtest_main)
+  target_compile_definitions(render_page_test PRIVATE PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}")
+  gtest_discover_tests(render_page_test DISCOVERY_TIMEOUT 30)
+  endif()
+endif()
