@@ -15,11 +15,9 @@ if(TARGET palletplan::render_proto AND TARGET palletplan::convert)
     PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}" PALLETPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(render_picture_test DISCOVERY_TIMEOUT 30)
 
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/page_test.cc)
   add_executable(render_page_test page_test.cc picture_checks.cc)
   target_link_libraries(render_page_test PRIVATE palletplan::render_proto palletplan::convert
     palletplan::headless_chromium PkgConfig::RENDER_TEST GTest::gtest_main)
   target_compile_definitions(render_page_test PRIVATE PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}")
   gtest_discover_tests(render_page_test DISCOVERY_TIMEOUT 30)
-  endif()
 endif()
