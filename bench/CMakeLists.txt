@@ -39,3 +39,11 @@ if(TARGET palletplan_jobs_rpc)
   add_executable(jobs_bench jobs_bench.cc)
   target_link_libraries(jobs_bench PRIVATE palletplan::jobs_rpc CLI11::CLI11)
 endif()
+
+# Pictures: SVG / PNG / HTML render times and the page's open time in
+# headless chromium.
+if(TARGET palletplan::render_proto)
+  add_executable(render_bench render_bench.cc)
+  target_link_libraries(render_bench PRIVATE palletplan::render_proto palletplan::convert
+    palletplan::headless_chromium CLI11::CLI11)
+endif()

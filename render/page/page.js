@@ -7,6 +7,7 @@
 //                                    "error" (with dataset.error) when it cannot be
 //   document.body.dataset.boxesDrawn boxes in the last frame drawn
 //   document.body.dataset.panel      index of the pallet (or bin) shown
+//   document.body.dataset.readyMs    ms from navigation start to the ready marker
 //   window.palletplan                {setPanel(i), setStep(k, animate), boxesDrawn(),
 //                                     screenPoint(i), pick(x, y), info()}
 // Plan frame: x along the pallet length, y along its width, z up (camera.up).
@@ -373,5 +374,6 @@
     return;
   }
   body.dataset.panels = String(data.panels.length);
+  body.dataset.readyMs = String(Math.round(performance.now()));  // since navigation start
   body.dataset.ready = '1';
 })();

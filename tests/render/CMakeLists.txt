@@ -21,3 +21,15 @@ if(TARGET palletplan::render_proto AND TARGET palletplan::convert)
   target_compile_definitions(render_page_test PRIVATE PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}")
   gtest_discover_tests(render_page_test DISCOVERY_TIMEOUT 30)
 endif()
+
+if(TARGET palletctl)
+  add_executable(render_command_test render_command_test.cc picture_checks.cc
+    ${PROJECT_SOURCE_DIR}/tests/clients/subprocess.cc)
+  target_link_libraries(render_command_test PRIVATE palletplan::convert PkgConfig::RENDER_TEST
+    GTest::gtest_main)
+  target_compile_definitions(render_command_test PRIVATE
+    PALLETPLAN_TEST_DATA="${PALLETPLAN_TEST_DATA}" PALLETPLAN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    PALLETCTL_PATH="$<TARGET_FILE:palletctl>")
+  add_dependencies(render_command_test palletctl)
+  gtest_discover_tests(render_command_test DISCOVERY_TIMEOUT 30)
+endif()
