@@ -21,6 +21,7 @@
 
 #include "CLI/CLI.hpp"
 #include "render/from_proto.h"
+#include "render/painter.h"
 #include "render/render.h"
 #include "render/testing/headless_chromium.h"
 #include "server/plan_files.h"
@@ -81,6 +82,14 @@ int main(int argc, char** argv) {
     if (scene->replay && !scene->replay->boxes.empty()) scene->replay->boxes.resize(boxes);
   }
   std::printf("plan: %s, %zu boxes drawn\n", plan_path.c_str(), scene->placements.size());
+  {
+    std::vector<Box> boxes;
+    for (const Placement& p : scene->placements) boxes.push_back(p.box);
+    const double c0 = CpuSeconds();
+    const render::IsoPainting painting = render::PaintIsometric(boxes);
+    std::printf("painter: %d pieces from %zu boxes (cycles cut), %d unresolved, cpu %.3f s\n", painting.pieces,
+                boxes.size(), painting.unresolved, CpuSeconds() - c0);
+  }
   const std::string dir = out_dir.empty() ? std::filesystem::temp_directory_path().string() : out_dir;
   std::string html_path;
   for (const auto& [format, name] : {std::pair{render::Format::kSvg, "svg"}, std::pair{render::Format::kPng, "png"},
