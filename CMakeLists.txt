@@ -19,7 +19,7 @@ find_package(nlohmann_json CONFIG REQUIRED)
 add_compile_options(-Wall -Wextra)
 
 # One library target per folder. The planner links neither gRPC nor Bullet.
-foreach(dir planner physics proto render server clients bench)
+foreach(dir planner physics proto server render clients bench)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
     add_subdirectory(${dir})
   endif()

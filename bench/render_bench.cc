@@ -87,13 +87,15 @@ int main(int argc, char** argv) {
     for (const Placement& p : scene->placements) boxes.push_back(p.box);
     const double c0 = CpuSeconds();
     const render::IsoPainting painting = render::PaintIsometric(boxes);
-    std::printf("painter: %d pieces from %zu boxes (cycles cut), %d unresolved, cpu %.3f s\n", painting.pieces,
-                boxes.size(), painting.unresolved, CpuSeconds() - c0);
+    std::printf("painter: %d pieces from %zu boxes (cycles cut), %d unresolved, cpu %.3f s\n",
+                painting.pieces, boxes.size(), painting.unresolved, CpuSeconds() - c0);
   }
-  const std::string dir = out_dir.empty() ? std::filesystem::temp_directory_path().string() : out_dir;
+  const std::string dir =
+      out_dir.empty() ? std::filesystem::temp_directory_path().string() : out_dir;
   std::string html_path;
-  for (const auto& [format, name] : {std::pair{render::Format::kSvg, "svg"}, std::pair{render::Format::kPng, "png"},
-                                     std::pair{render::Format::kHtml, "html"}}) {
+  for (const auto& [format, name] :
+       {std::pair{render::Format::kSvg, "svg"}, std::pair{render::Format::kPng, "png"},
+        std::pair{render::Format::kHtml, "html"}}) {
     std::vector<double> wall, cpu;
     std::string bytes;
     for (int r = 0; r < repeat; ++r) {
@@ -108,14 +110,15 @@ int main(int argc, char** argv) {
       }
       bytes = *std::move(out);
     }
-    const std::string path = (std::filesystem::path(dir) / (std::string("render_bench.") + name)).string();
+    const std::string path =
+        (std::filesystem::path(dir) / (std::string("render_bench.") + name)).string();
     if (absl::Status w = render::WritePictureFile(path, bytes); !w.ok()) {
       std::cerr << w << "\n";
       return 1;
     }
     if (format == render::Format::kHtml) html_path = path;
-    std::printf("%-4s  wall %.3f s  cpu %.3f s  (median of %d)  %zu bytes  %s\n", name, Median(wall),
-                Median(cpu), repeat, bytes.size(), path.c_str());
+    std::printf("%-4s  wall %.3f s  cpu %.3f s  (median of %d)  %zu bytes  %s\n", name,
+                Median(wall), Median(cpu), repeat, bytes.size(), path.c_str());
   }
   if (no_browser) return 0;
 
@@ -134,8 +137,9 @@ int main(int argc, char** argv) {
   std::string drawn;
   for (int r = 0; r < repeat; ++r) {
     const auto start = std::chrono::steady_clock::now();
-    if (absl::Status nav = (*browser)->Navigate("file://" + std::filesystem::absolute(html_path).string() +
-                                                "?load=" + std::to_string(r));
+    if (absl::Status nav =
+            (*browser)->Navigate("file://" + std::filesystem::absolute(html_path).string() +
+                                 "?load=" + std::to_string(r));
         !nav.ok()) {
       std::cerr << nav << "\n";
       return 1;
@@ -150,11 +154,14 @@ int main(int argc, char** argv) {
     drawn = n.ok() ? n->get<std::string>() : "?";
     absl::StatusOr<nlohmann::json> ms = (*browser)->Evaluate("+document.body.dataset.readyMs");
     in_page.push_back(ms.ok() && ms->is_number() ? ms->get<double>() / 1000 : 0);
-    std::printf("page  load %d: %.3f s (page's own clock: %.3f s from navigation start to ready)\n", r + 1,
-                open.back(), in_page.back());
+    std::printf("page  load %d: %.3f s (page's own clock: %.3f s from navigation start to ready)\n",
+                r + 1, open.back(), in_page.back());
   }
-  std::printf("page  open %.3f s wall (navigate to ready marker, median of %d, max %.3f s; page's own clock "
-              "median %.3f s), %s boxes drawn\n",
-              Median(open), repeat, *std::max_element(open.begin(), open.end()), Median(in_page), drawn.c_str());
+  std::printf(
+      "page  open %.3f s wall (navigate to ready marker, median of %d, max %.3f s; page's own "
+      "clock "
+      "median %.3f s), %s boxes drawn\n",
+      Median(open), repeat, *std::max_element(open.begin(), open.end()), Median(in_page),
+      drawn.c_str());
   return 0;
 }

@@ -1,7 +1,8 @@
 # Pictures of plans (render/render.h): SVG, PNG (librsvg + cairo) and a
 # self-contained three.js page.
 #   palletplan::render        the renderer; planner domain types in, bytes out
-#   palletplan::render_proto  scenes from the API's messages (from_proto.h)
+#   palletplan::render_proto  scenes from the API's messages (from_proto.h;
+#                             enum conversions from server/convert.h)
 #   palletplan::headless_chromium  drives Debian's chromium over the DevTools
 #                             protocol, for the page's tests and benchmark
 find_package(PkgConfig REQUIRED)
@@ -40,12 +41,13 @@ set_source_files_properties(assets.cc PROPERTIES
   COMPILE_DEFINITIONS "PALLETPLAN_THREE_JS=\"${PALLETPLAN_THREE_JS}\";PALLETPLAN_ORBIT_CONTROLS_JS=\"${PALLETPLAN_ORBIT_CONTROLS_JS}\";PALLETPLAN_PAGE_JS=\"${PALLETPLAN_PAGE_JS}\";PALLETPLAN_PAGE_CSS=\"${PALLETPLAN_PAGE_CSS}\""
   OBJECT_DEPENDS "${PALLETPLAN_THREE_JS};${PALLETPLAN_ORBIT_CONTROLS_JS};${PALLETPLAN_PAGE_JS};${PALLETPLAN_PAGE_CSS}")
 
-if(TARGET palletplan::proto)
+if(TARGET palletplan::convert)
   add_library(palletplan_render_proto from_proto.cc)
   add_library(palletplan::render_proto ALIAS palletplan_render_proto)
   target_link_libraries(palletplan_render_proto
     PUBLIC palletplan::render palletplan::proto absl::statusor
-    PRIVATE absl::strings)
+    PRIVATE palletplan::convert
+    absl::strings)
 endif()
 
 add_library(palletplan_headless_chromium testing/headless_chromium.cc)

@@ -4,15 +4,20 @@
 // which also makes this file rebuild when one of them changes.
 #include "render/assets.h"
 
-#define PALLETPLAN_INCBIN(name, path)                                  \
-  __asm__(".section .rodata\n"                                         \
-          ".global " #name "_start\n"                                  \
-          ".global " #name "_end\n"                                    \
-          ".balign 16\n" #name "_start:\n"                             \
-          ".incbin \"" path "\"\n" #name "_end:\n"                     \
-          ".byte 0\n"                                                  \
-          ".previous\n");                                              \
-  extern "C" const char name##_start[];                                \
+#define PALLETPLAN_INCBIN(name, path)   \
+  __asm__(                              \
+      ".section .rodata\n"              \
+      ".global " #name                  \
+      "_start\n"                        \
+      ".global " #name                  \
+      "_end\n"                          \
+      ".balign 16\n" #name              \
+      "_start:\n"                       \
+      ".incbin \"" path "\"\n" #name    \
+      "_end:\n"                         \
+      ".byte 0\n"                       \
+      ".previous\n");                   \
+  extern "C" const char name##_start[]; \
   extern "C" const char name##_end[];
 
 PALLETPLAN_INCBIN(palletplan_render_three_js, PALLETPLAN_THREE_JS)
@@ -31,7 +36,8 @@ std::string_view ThreeJs() {
   return Between(palletplan_render_three_js_start, palletplan_render_three_js_end);
 }
 std::string_view OrbitControlsJs() {
-  return Between(palletplan_render_orbit_controls_js_start, palletplan_render_orbit_controls_js_end);
+  return Between(palletplan_render_orbit_controls_js_start,
+                 palletplan_render_orbit_controls_js_end);
 }
 std::string_view PageJs() {
   return Between(palletplan_render_page_js_start, palletplan_render_page_js_end);

@@ -14,14 +14,22 @@ Rgb FromHsl(double h, double s, double l) {
   const double hp = h / 60;
   const double x = c * (1 - std::abs(std::fmod(hp, 2) - 1));
   double r = 0, g = 0, b = 0;
-  if (hp < 1) r = c, g = x;
-  else if (hp < 2) r = x, g = c;
-  else if (hp < 3) g = c, b = x;
-  else if (hp < 4) g = x, b = c;
-  else if (hp < 5) r = x, b = c;
-  else r = c, b = x;
+  if (hp < 1)
+    r = c, g = x;
+  else if (hp < 2)
+    r = x, g = c;
+  else if (hp < 3)
+    g = c, b = x;
+  else if (hp < 4)
+    g = x, b = c;
+  else if (hp < 5)
+    r = x, b = c;
+  else
+    r = c, b = x;
   const double m = l - c / 2;
-  auto byte = [m](double v) { return static_cast<uint8_t>(std::lround(std::clamp(v + m, 0.0, 1.0) * 255)); };
+  auto byte = [m](double v) {
+    return static_cast<uint8_t>(std::lround(std::clamp(v + m, 0.0, 1.0) * 255));
+  };
   return {byte(r), byte(g), byte(b)};
 }
 
@@ -41,7 +49,8 @@ Rgb Ramp(const std::array<Rgb, N>& stops, double t) {
 }
 
 // Light (light) to heavy (dark) in blues; first to last box purple to yellow.
-constexpr std::array<Rgb, 3> kWeightRamp{{{0xde, 0xeb, 0xf7}, {0x6b, 0xae, 0xd6}, {0x08, 0x30, 0x6b}}};
+constexpr std::array<Rgb, 3> kWeightRamp{
+    {{0xde, 0xeb, 0xf7}, {0x6b, 0xae, 0xd6}, {0x08, 0x30, 0x6b}}};
 constexpr std::array<Rgb, 4> kOrderRamp{
     {{0x44, 0x01, 0x54}, {0x31, 0x68, 0x8e}, {0x35, 0xb7, 0x79}, {0xfd, 0xe7, 0x25}}};
 
@@ -139,8 +148,7 @@ Colouring ColourPallet(const PalletScene& scene, ColourBy by) {
     }
     for (int s = 0; s <= 4 && n > 0; ++s) {
       const size_t i = (n - 1) * s / 4;
-      out.legend.push_back({"seq " + std::to_string(scene.placements[i].seq), "",
-                            out.base[i], 0});
+      out.legend.push_back({"seq " + std::to_string(scene.placements[i].seq), "", out.base[i], 0});
     }
   }
   out.box = out.base;

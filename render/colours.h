@@ -31,12 +31,12 @@ struct LegendEntry {
   std::string label;   // sku, "2.5 kg", "seq 1", "moved past the limits"
   std::string detail;  // e.g. "400 x 300 x 250 mm, 12 of 14 placed"; may be empty
   Rgb colour;
-  int count = 0;       // boxes with this colour (0 for ramp stops)
+  int count = 0;  // boxes with this colour (0 for ramp stops)
 };
 
 struct Colouring {
-  std::string title;            // "sku", "weight", "loading order"
-  std::vector<Rgb> box;         // per placement (moved boxes already red)
+  std::string title;     // "sku", "weight", "loading order"
+  std::vector<Rgb> box;  // per placement (moved boxes already red)
   std::vector<LegendEntry> legend;
   // Per placement: the colour mode's own colour, before the moved red.
   std::vector<Rgb> base;

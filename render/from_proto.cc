@@ -7,6 +7,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "planner/status.h"
+#include "server/convert.h"
 
 namespace palletplan::render {
 namespace {
@@ -27,30 +28,48 @@ absl::Status CheckPosition(const std::string& field, double v) {
   return absl::OkStatus();
 }
 
+// Position and extents of a box in a plan file, `prefix` before each field.
+absl::Status CheckBox(const std::string& prefix, double x, double y, double z, double sx, double sy,
+                      double sz) {
+  RETURN_IF_ERROR(CheckPosition(prefix + "x_mm", x));
+  RETURN_IF_ERROR(CheckPosition(prefix + "y_mm", y));
+  RETURN_IF_ERROR(CheckPosition(prefix + "z_mm", z));
+  RETURN_IF_ERROR(CheckSize(prefix + "size_x_mm", sx));
+  RETURN_IF_ERROR(CheckSize(prefix + "size_y_mm", sy));
+  return CheckSize(prefix + "size_z_mm", sz);
+}
+
 int64_t Mm(double v) { return std::llround(v); }
 
+Box BoxOf(double x, double y, double z, double sx, double sy, double sz) {
+  return Box{Mm(x),
+             Mm(y),
+             Mm(z),
+             std::max<int64_t>(1, Mm(sx)),
+             std::max<int64_t>(1, Mm(sy)),
+             std::max<int64_t>(1, Mm(sz))};
+}
+
 Verdict VerdictOf(int v) {
-  return v == v1::STABLE ? Verdict::kStable : v == v1::UNSTABLE ? Verdict::kUnstable : Verdict::kNotRun;
+  return v == v1::STABLE     ? Verdict::kStable
+         : v == v1::UNSTABLE ? Verdict::kUnstable
+                             : Verdict::kNotRun;
 }
 
+// The wire's approach values are the domain's (checked below).
 ApproachSide ApproachOf(int a) {
-  switch (a) {
-    case v1::APPROACH_FRONT_RIGHT: return ApproachSide::kFrontRight;
-    case v1::APPROACH_FRONT_LEFT: return ApproachSide::kFrontLeft;
-    case v1::APPROACH_BACK_RIGHT: return ApproachSide::kBackRight;
-    case v1::APPROACH_BACK_LEFT: return ApproachSide::kBackLeft;
-    case v1::APPROACH_FRONT: return ApproachSide::kFront;
-    default: return ApproachSide::kUnknown;
-  }
+  static_assert(static_cast<int>(ApproachSide::kFrontRight) == v1::APPROACH_FRONT_RIGHT &&
+                static_cast<int>(ApproachSide::kFrontLeft) == v1::APPROACH_FRONT_LEFT &&
+                static_cast<int>(ApproachSide::kBackRight) == v1::APPROACH_BACK_RIGHT &&
+                static_cast<int>(ApproachSide::kBackLeft) == v1::APPROACH_BACK_LEFT &&
+                static_cast<int>(ApproachSide::kFront) == v1::APPROACH_FRONT);
+  return a >= v1::APPROACH_UNKNOWN && a <= v1::APPROACH_FRONT ? static_cast<ApproachSide>(a)
+                                                              : ApproachSide::kUnknown;
 }
 
+// ROBOT_MODEL_UNSPECIFIED (a plan from elsewhere) = none given.
 std::optional<RobotModel> RobotOf(int m) {
-  switch (m) {
-    case v1::ROBOT_ONE_SIDED: return RobotModel::kOneSided;
-    case v1::ROBOT_MULTI_SIDED: return RobotModel::kMultiSided;
-    case v1::ROBOT_TOP_FRONT: return RobotModel::kTopFront;
-    default: return std::nullopt;
-  }
+  return m == v1::ROBOT_MODEL_UNSPECIFIED ? std::nullopt : RobotModelFromProto(m);
 }
 
 }  // namespace
@@ -102,24 +121,21 @@ absl::StatusOr<PalletScene> PalletSceneFromProto(const v1::Plan& plan,
     const int i = order_of[k];
     const v1::Placement& p = plan.placements(i);
     const std::string f = absl::StrCat("placements[", i, "].");
-    RETURN_IF_ERROR(CheckPosition(f + "x_mm", p.x_mm()));
-    RETURN_IF_ERROR(CheckPosition(f + "y_mm", p.y_mm()));
-    RETURN_IF_ERROR(CheckPosition(f + "z_mm", p.z_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_x_mm", p.size_x_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_y_mm", p.size_y_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_z_mm", p.size_z_mm()));
+    RETURN_IF_ERROR(
+        CheckBox(f, p.x_mm(), p.y_mm(), p.z_mm(), p.size_x_mm(), p.size_y_mm(), p.size_z_mm()));
     Placement q;
     q.seq = all_zero ? k + 1 : p.seq();
     q.sku = p.sku();
-    q.box = Box{Mm(p.x_mm()), Mm(p.y_mm()), Mm(p.z_mm()), std::max<int64_t>(1, Mm(p.size_x_mm())),
-                std::max<int64_t>(1, Mm(p.size_y_mm())), std::max<int64_t>(1, Mm(p.size_z_mm()))};
-    q.weight_g = p.weight_kg() > 0 && std::isfinite(p.weight_kg()) ? std::llround(p.weight_kg() * 1000)
-                                                                    : grams[p.sku()];
+    q.box = BoxOf(p.x_mm(), p.y_mm(), p.z_mm(), p.size_x_mm(), p.size_y_mm(), p.size_z_mm());
+    q.weight_g = p.weight_kg() > 0 && std::isfinite(p.weight_kg())
+                     ? std::llround(p.weight_kg() * 1000)
+                     : grams[p.sku()];
     q.approach = ApproachOf(p.approach());
     top = std::max(top, q.box.max_z());
     scene.placements.push_back(std::move(q));
   }
-  if (scene.pallet.max_load_height_mm == 0) scene.pallet.max_load_height_mm = std::max<int64_t>(top, 1);
+  if (scene.pallet.max_load_height_mm == 0)
+    scene.pallet.max_load_height_mm = std::max<int64_t>(top, 1);
   scene.robot = RobotOf(plan.robot_model());
 
   const v1::Verification& v = plan.verification();
@@ -129,8 +145,9 @@ absl::StatusOr<PalletScene> PalletSceneFromProto(const v1::Plan& plan,
     marks.verdict = VerdictOf(v.verdict());
     marks.reason = v.reason();
     if (v.first_moved_index() >= n) {
-      return absl::InvalidArgumentError(absl::StrCat("verification.first_moved_index: must be < ", n,
-                                                     " (the placements), got ", v.first_moved_index()));
+      return absl::InvalidArgumentError(absl::StrCat("verification.first_moved_index: must be < ",
+                                                     n, " (the placements), got ",
+                                                     v.first_moved_index()));
     }
     marks.first_moved = std::max(-1, v.first_moved_index());
     marks.max_displacement_mm = v.max_displacement_mm();
@@ -139,8 +156,8 @@ absl::StatusOr<PalletScene> PalletSceneFromProto(const v1::Plan& plan,
     for (int b = 0; b < v.boxes_size(); ++b) {
       const v1::BoxMotion& m = v.boxes(b);
       if (m.index() < 0 || m.index() >= n) {
-        return absl::InvalidArgumentError(absl::StrCat("verification.boxes[", b, "].index: must be in [0, ",
-                                                       n, "), got ", m.index()));
+        return absl::InvalidArgumentError(absl::StrCat(
+            "verification.boxes[", b, "].index: must be in [0, ", n, "), got ", m.index()));
       }
       marks.boxes[m.index()] = {m.displacement_mm(), m.rotation_deg(), m.moved(), m.fell()};
     }
@@ -185,34 +202,38 @@ absl::StatusOr<TrussScene> TrussSceneFromProto(const v1::TrussPlan& plan,
     if (p.status() != v1::IN_BIN) continue;
     const std::string f = absl::StrCat("parts[", i, "] (", p.part_id(), ").");
     if (p.bin() < 0 || p.bin() >= static_cast<int>(scene.bins.size())) {
-      return absl::InvalidArgumentError(absl::StrCat(f, "bin: must be in [0, ", scene.bins.size(),
-                                                     "), got ", p.bin()));
+      return absl::InvalidArgumentError(
+          absl::StrCat(f, "bin: must be in [0, ", scene.bins.size(), "), got ", p.bin()));
     }
-    RETURN_IF_ERROR(CheckPosition(f + "x_mm", p.x_mm()));
-    RETURN_IF_ERROR(CheckPosition(f + "y_mm", p.y_mm()));
-    RETURN_IF_ERROR(CheckPosition(f + "z_mm", p.z_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_x_mm", p.size_x_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_y_mm", p.size_y_mm()));
-    RETURN_IF_ERROR(CheckSize(f + "size_z_mm", p.size_z_mm()));
+    RETURN_IF_ERROR(
+        CheckBox(f, p.x_mm(), p.y_mm(), p.z_mm(), p.size_x_mm(), p.size_y_mm(), p.size_z_mm()));
     TrussPartScene part;
     part.part_id = p.part_id();
     part.label = p.label();
     part.side = p.side() == v1::RIGHT ? truss::PartSide::kRight : truss::PartSide::kLeft;
     switch (p.role()) {
-      case v1::TOP_CHORD: part.role = truss::PartRole::kTopChord; break;
-      case v1::BOTTOM_CHORD: part.role = truss::PartRole::kBottomChord; break;
-      case v1::WEB_SIDE: part.role = truss::PartRole::kWebSide; break;
-      default: part.role = truss::PartRole::kWebMiddle; break;
+      case v1::TOP_CHORD:
+        part.role = truss::PartRole::kTopChord;
+        break;
+      case v1::BOTTOM_CHORD:
+        part.role = truss::PartRole::kBottomChord;
+        break;
+      case v1::WEB_SIDE:
+        part.role = truss::PartRole::kWebSide;
+        break;
+      default:
+        part.role = truss::PartRole::kWebMiddle;
+        break;
     }
     part.seq = p.seq();
     part.layer = std::max(1, p.layer());
-    part.box = Box{Mm(p.x_mm()), Mm(p.y_mm()), Mm(p.z_mm()), std::max<int64_t>(1, Mm(p.size_x_mm())),
-                   std::max<int64_t>(1, Mm(p.size_y_mm())), std::max<int64_t>(1, Mm(p.size_z_mm()))};
+    part.box = BoxOf(p.x_mm(), p.y_mm(), p.z_mm(), p.size_x_mm(), p.size_y_mm(), p.size_z_mm());
     scene.bins[p.bin()].parts.push_back(std::move(part));
   }
   for (TrussBinScene& bin : scene.bins) {
-    std::stable_sort(bin.parts.begin(), bin.parts.end(),
-                     [](const TrussPartScene& a, const TrussPartScene& b) { return a.seq < b.seq; });
+    std::stable_sort(
+        bin.parts.begin(), bin.parts.end(),
+        [](const TrussPartScene& a, const TrussPartScene& b) { return a.seq < b.seq; });
   }
   return scene;
 }

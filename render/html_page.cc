@@ -21,7 +21,8 @@ std::string ScriptSafe(std::string_view script) {
   std::string out;
   out.reserve(script.size());
   for (size_t i = 0; i < script.size(); ++i) {
-    if (script[i] == '<' && (script.compare(i, 8, "</script") == 0 || script.compare(i, 4, "<!--") == 0)) {
+    if (script[i] == '<' &&
+        (script.compare(i, 8, "</script") == 0 || script.compare(i, 4, "<!--") == 0)) {
       out += "<\\";  // the next character follows as it is
       continue;
     }
@@ -33,9 +34,29 @@ std::string ScriptSafe(std::string_view script) {
 json LegendJson(const std::vector<LegendEntry>& legend) {
   json out = json::array();
   for (const LegendEntry& e : legend) {
-    out.push_back({{"label", e.label}, {"detail", e.detail}, {"colour", e.colour.Hex()}, {"count", e.count}});
+    out.push_back(
+        {{"label", e.label}, {"detail", e.detail}, {"colour", e.colour.Hex()}, {"count", e.count}});
   }
   return out;
+}
+
+// One box of the page's scene (page.js reads these keys).
+json BoxJson(int seq, const std::string& sku, const Box& b, const Rgb& colour,
+             const std::string& approach, bool moved, double displacement_mm,
+             const std::string& info) {
+  return {{"seq", seq},
+          {"sku", sku},
+          {"x", b.x},
+          {"y", b.y},
+          {"z", b.z},
+          {"sx", b.size_x},
+          {"sy", b.size_y},
+          {"sz", b.size_z},
+          {"colour", colour.Hex()},
+          {"approach", approach},
+          {"moved", moved},
+          {"displacement_mm", displacement_mm},
+          {"info", info}};
 }
 
 json PalletPanel(const PalletScene& sc, int index, int count, const RenderOptions& options) {
@@ -46,20 +67,11 @@ json PalletPanel(const PalletScene& sc, int index, int count, const RenderOption
     const Placement& p = sc.placements[i];
     const ReplayMarks::Motion* m =
         sc.replay && i < sc.replay->boxes.size() ? &sc.replay->boxes[i] : nullptr;
-    const bool moved = (m && m->moved) || (sc.replay && sc.replay->first_moved == static_cast<int>(i));
-    boxes.push_back({{"seq", p.seq},
-                     {"sku", p.sku},
-                     {"x", p.box.x},
-                     {"y", p.box.y},
-                     {"z", p.box.z},
-                     {"sx", p.box.size_x},
-                     {"sy", p.box.size_y},
-                     {"sz", p.box.size_z},
-                     {"colour", colours.box[i].Hex()},
-                     {"approach", ApproachSideName(p.approach)},
-                     {"moved", moved},
-                     {"displacement_mm", m ? m->displacement_mm : 0.0},
-                     {"info", DescribeBox(sc, static_cast<int>(i), SupportText(support[i]))}});
+    const bool moved =
+        (m && m->moved) || (sc.replay && sc.replay->first_moved == static_cast<int>(i));
+    boxes.push_back(BoxJson(p.seq, p.sku, p.box, colours.box[i], ApproachSideName(p.approach),
+                            moved, m ? m->displacement_mm : 0.0,
+                            DescribeBox(sc, static_cast<int>(i), SupportText(support[i]))));
   }
   json transport = json::array();
   if (sc.replay) {
@@ -68,7 +80,8 @@ json PalletPanel(const PalletScene& sc, int index, int count, const RenderOption
     }
   }
   std::string title = sc.title.empty() ? "pallet" : sc.title;
-  if (count > 1) title += " (pallet " + std::to_string(index + 1) + " of " + std::to_string(count) + ")";
+  if (count > 1)
+    title += " (pallet " + std::to_string(index + 1) + " of " + std::to_string(count) + ")";
   return {{"title", title},
           {"subtitle", "deck " + Num(sc.pallet.length_mm) + " x " + Num(sc.pallet.width_mm) +
                            " mm, height limit " + Num(sc.pallet.max_load_height_mm) + " mm, " +
@@ -96,33 +109,26 @@ json TrussPanel(const TrussScene& t, const TrussBinScene& bin) {
     const bool moved = !bin.first_moved_part.empty() && p.part_id == bin.first_moved_part;
     if (moved) first = static_cast<int>(i);
     const std::string name = p.label.empty() ? p.part_id : p.label;
-    boxes.push_back({{"seq", p.seq},
-                     {"sku", name},
-                     {"x", p.box.x},
-                     {"y", p.box.y},
-                     {"z", p.box.z},
-                     {"sx", p.box.size_x},
-                     {"sy", p.box.size_y},
-                     {"sz", p.box.size_z},
-                     {"colour", moved ? kMovedRed.Hex() : TrussRoleColour(p.role, p.layer).Hex()},
-                     {"approach", ""},
-                     {"moved", moved},
-                     {"displacement_mm", moved ? bin.max_displacement_mm : 0.0},
-                     {"info", name + " (" + p.part_id + "), seq " + std::to_string(p.seq) + ", " +
-                                  truss::PartRoleName(p.role) + ", " + truss::PartSideName(p.side) +
-                                  " half, layer " + std::to_string(p.layer) +
-                                  (p.box.x < 0 || p.box.max_x() > t.bin_length_mm ? ", overhangs" : "")}});
+    boxes.push_back(
+        BoxJson(p.seq, name, p.box, moved ? kMovedRed : TrussRoleColour(p.role, p.layer), "", moved,
+                moved ? bin.max_displacement_mm : 0.0,
+                name + " (" + p.part_id + "), seq " + std::to_string(p.seq) + ", " +
+                    truss::PartRoleName(p.role) + ", " + truss::PartSideName(p.side) +
+                    " half, layer " + std::to_string(p.layer) +
+                    (p.box.x < 0 || p.box.max_x() > t.bin_length_mm ? ", overhangs" : "")));
   }
   json legend = json::array();
   for (truss::PartRole role : {truss::PartRole::kTopChord, truss::PartRole::kBottomChord,
                                truss::PartRole::kWebMiddle, truss::PartRole::kWebSide}) {
-    legend.push_back({{"label", truss::PartRoleName(role)}, {"detail", ""},
-                      {"colour", TrussRoleColour(role, 1).Hex()}, {"count", 0}});
+    legend.push_back({{"label", truss::PartRoleName(role)},
+                      {"detail", ""},
+                      {"colour", TrussRoleColour(role, 1).Hex()},
+                      {"count", 0}});
   }
   return {{"title", "bin " + std::to_string(bin.bin) + ", truss " + bin.truss_id},
           {"subtitle", "bin " + Num(t.bin_length_mm) + " x " + Num(t.bin_width_mm) + " mm, " +
-                           std::to_string(bin.parts.size()) + " parts, open ends at x = 0 and x = " +
-                           Num(t.bin_length_mm)},
+                           std::to_string(bin.parts.size()) +
+                           " parts, open ends at x = 0 and x = " + Num(t.bin_length_mm)},
           {"length", t.bin_length_mm},
           {"width", t.bin_width_mm},
           {"height_limit", 0},
@@ -151,8 +157,10 @@ std::string Page(const std::string& title, const json& scene) {
           ThreeJsRevision() + " from Debian libjs-three)\">\n<style>\n";
   html += assets::PageCss();
   html +=
-      "</style>\n</head>\n<body data-ready=\"0\">\n<div id=\"view\"></div>\n<div id=\"labels\"></div>\n"
-      "<div id=\"hud\"><h1 id=\"title\"></h1><div class=\"sub\" id=\"sub\"></div><div id=\"tabs\"></div>"
+      "</style>\n</head>\n<body data-ready=\"0\">\n<div id=\"view\"></div>\n<div "
+      "id=\"labels\"></div>\n"
+      "<div id=\"hud\"><h1 id=\"title\"></h1><div class=\"sub\" id=\"sub\"></div><div "
+      "id=\"tabs\"></div>"
       "<div id=\"verdict\"></div><div id=\"stepline\"><button id=\"play\">play</button>"
       "<input id=\"step\" type=\"range\" min=\"0\" max=\"0\" value=\"0\" "
       "title=\"boxes placed, in loading order\"><span id=\"steplabel\"></span></div>"
@@ -185,7 +193,8 @@ std::string ThreeJsRevision() {
 std::string PalletsHtml(const std::vector<PalletScene>& pallets, const RenderOptions& options) {
   json panels = json::array();
   for (size_t i = 0; i < pallets.size(); ++i) {
-    panels.push_back(PalletPanel(pallets[i], static_cast<int>(i), static_cast<int>(pallets.size()), options));
+    panels.push_back(
+        PalletPanel(pallets[i], static_cast<int>(i), static_cast<int>(pallets.size()), options));
   }
   const std::string title = pallets.size() == 1 && !pallets[0].title.empty()
                                 ? pallets[0].title
@@ -197,7 +206,8 @@ std::string TrussHtml(const TrussScene& truss, const RenderOptions& options) {
   (void)options;
   json panels = json::array();
   for (const TrussBinScene& bin : truss.bins) panels.push_back(TrussPanel(truss, bin));
-  return Page(truss.title.empty() ? "truss plan" : truss.title, {{"kind", "truss"}, {"panels", panels}});
+  return Page(truss.title.empty() ? "truss plan" : truss.title,
+              {{"kind", "truss"}, {"panels", panels}});
 }
 
 }  // namespace palletplan::render

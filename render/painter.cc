@@ -192,7 +192,8 @@ IsoPainting PaintIsometric(const std::vector<Box>& boxes) {
       return unsigned{e0} | unsigned{e1} << 1 | unsigned{e2} << 2 | unsigned{e3} << 3;
     };
     if (p.max_z() == o.max_z()) {
-      IsoFace f{pieces[i].box, FaceKind::kTop,
+      IsoFace f{pieces[i].box,
+                FaceKind::kTop,
                 {IsoProject(x0, y0, z1), IsoProject(x1, y0, z1), IsoProject(x1, y1, z1),
                  IsoProject(x0, y1, z1)},
                 edges(p.y == o.y, p.max_x() == o.max_x(), p.max_y() == o.max_y(), p.x == o.x)};
@@ -205,14 +206,16 @@ IsoPainting PaintIsometric(const std::vector<Box>& boxes) {
     }
     if (p.max_y() == o.max_y()) {
       out.faces.push_back(
-          {pieces[i].box, FaceKind::kFront,
+          {pieces[i].box,
+           FaceKind::kFront,
            {IsoProject(x0, y1, z0), IsoProject(x1, y1, z0), IsoProject(x1, y1, z1),
             IsoProject(x0, y1, z1)},
            edges(p.z == o.z, p.max_x() == o.max_x(), p.max_z() == o.max_z(), p.x == o.x)});
     }
     if (p.max_x() == o.max_x()) {
       out.faces.push_back(
-          {pieces[i].box, FaceKind::kRight,
+          {pieces[i].box,
+           FaceKind::kRight,
            {IsoProject(x1, y0, z0), IsoProject(x1, y1, z0), IsoProject(x1, y1, z1),
             IsoProject(x1, y0, z1)},
            edges(p.z == o.z, p.max_y() == o.max_y(), p.max_z() == o.max_z(), p.y == o.y)});

@@ -53,7 +53,7 @@ struct IsoFace {
 
 struct IsoPainting {
   std::vector<IsoFace> faces;  // in painting order, back to front
-  int pieces = 0;  // boxes after cutting (the input count when no cycle)
+  int pieces = 0;              // boxes after cutting (the input count when no cycle)
   // Boxes drawn out of order because cutting found no plane within its
   // budget. 0 whenever the input boxes are disjoint.
   int unresolved = 0;

@@ -50,13 +50,16 @@ std::string Points(std::initializer_list<Point2> pts) {
 }
 
 bool Moved(const Ctx& c, int i) {
-  return (c.motion[i] && c.motion[i]->moved) || (c.scene.replay && c.scene.replay->first_moved == i);
+  return (c.motion[i] && c.motion[i]->moved) ||
+         (c.scene.replay && c.scene.replay->first_moved == i);
 }
 
 // Maps plan points of the isometric view to px.
 struct IsoMap {
   double s = 1, ox = 0, oy = 0, minx = 0, miny = 0;
-  Point2 operator()(const Point2& p) const { return {ox + (p.x - minx) * s, oy + (p.y - miny) * s}; }
+  Point2 operator()(const Point2& p) const {
+    return {ox + (p.x - minx) * s, oy + (p.y - miny) * s};
+  }
   Point2 operator()(double x, double y, double z) const { return (*this)(IsoProject(x, y, z)); }
 };
 
@@ -67,7 +70,9 @@ void DrawFace(SvgWriter& w, const IsoMap& m, const IsoFace& f, const Rgb& colour
                                                     : kRightShade;
   const Point2 p[4] = {m(f.corners[0]), m(f.corners[1]), m(f.corners[2]), m(f.corners[3])};
   const std::string pts = Points({p[0], p[1], p[2], p[3]});
-  const char* kind = f.kind == FaceKind::kTop ? "top" : f.kind == FaceKind::kFront ? "front" : "right";
+  const char* kind = f.kind == FaceKind::kTop     ? "top"
+                     : f.kind == FaceKind::kFront ? "front"
+                                                  : "right";
   if (f.edges == 0xF) {
     w.Empty("polygon", {{"class", kind},
                         {"points", pts},
@@ -80,11 +85,14 @@ void DrawFace(SvgWriter& w, const IsoMap& m, const IsoFace& f, const Rgb& colour
   std::string d;
   for (int e = 0; e < 4; ++e) {
     if (!(f.edges & (1u << e))) continue;
-    d += "M" + Num(p[e].x) + "," + Num(p[e].y) + "L" + Num(p[(e + 1) % 4].x) + "," +
-         Num(p[(e + 1) % 4].y);
+    const Point2& a = p[e];
+    const Point2& b = p[(e + 1) % 4];
+    d.append("M").append(Num(a.x)).append(",").append(Num(a.y));
+    d.append("L").append(Num(b.x)).append(",").append(Num(b.y));
   }
   if (!d.empty()) {
-    w.Empty("path", {{"d", d}, {"fill", "none"}, {"stroke", stroke}, {"stroke-width", Num(stroke_width)}});
+    w.Empty("path",
+            {{"d", d}, {"fill", "none"}, {"stroke", stroke}, {"stroke-width", Num(stroke_width)}});
   }
 }
 
@@ -93,7 +101,8 @@ void DrawFace(SvgWriter& w, const IsoMap& m, const IsoFace& f, const Rgb& colour
 void DrawLabels(SvgWriter& w, const Ctx& c, int i, Point2 centre, double face_px) {
   std::vector<std::pair<std::string, std::string>> lines;  // (class, text)
   if (c.options.seq_numbers) lines.push_back({"seq", std::to_string(c.scene.placements[i].seq)});
-  if (Moved(c, i) && c.motion[i]) lines.push_back({"displacement", Mm(c.motion[i]->displacement_mm)});
+  if (Moved(c, i) && c.motion[i])
+    lines.push_back({"displacement", Mm(c.motion[i]->displacement_mm)});
   if (lines.empty()) return;
   const double size = std::clamp(face_px * 0.3, 5.0, 12.0);
   double y = centre.y - (lines.size() - 1) * size * 0.55 + size * 0.35;
@@ -150,7 +159,9 @@ double DrawIso(SvgWriter& w, const Ctx& c, double ox, double oy) {
     const int i = painting.faces[f].box;
     const Placement& p = sc.placements[i];
     const bool first = sc.replay && sc.replay->first_moved == i;
-    w.Open("g", {{"class", first ? "box moved first-mover" : Moved(c, i) ? "box moved" : "box"},
+    w.Open("g", {{"class", first         ? "box moved first-mover"
+                           : Moved(c, i) ? "box moved"
+                                         : "box"},
                  {"data-seq", std::to_string(p.seq)},
                  {"data-sku", p.sku}});
     w.Title(DescribeBox(sc, i, SupportText(c.support[i])));
@@ -162,16 +173,16 @@ double DrawIso(SvgWriter& w, const Ctx& c, double ox, double oy) {
     }
     w.Close("g");
     if (label) {
-      const Point2 centre = m(IsoProject(p.box.x + p.box.size_x / 2.0, p.box.y + p.box.size_y / 2.0,
-                                         p.box.max_z()));
+      const Point2 centre =
+          m(IsoProject(p.box.x + p.box.size_x / 2.0, p.box.y + p.box.size_y / 2.0, p.box.max_z()));
       DrawLabels(w, c, i, centre, std::min(p.box.size_x, p.box.size_y) * m.s);
     }
   }
   // The height limit: the visible edges of the L x W x limit envelope (all
   // of them lie in front of every box on the pallet).
   const double L = c.length, W = c.width, H = c.limit;
-  const std::string hex = Points({m(L, 0, 0), m(L, W, 0), m(0, W, 0), m(0, W, H), m(0, 0, H),
-                                  m(L, 0, H), m(L, 0, 0)});
+  const std::string hex =
+      Points({m(L, 0, 0), m(L, W, 0), m(0, W, 0), m(0, W, H), m(0, 0, H), m(L, 0, H), m(L, 0, 0)});
   w.Empty("polyline", {{"class", "height-limit envelope-outline"},
                        {"points", hex},
                        {"fill", "none"},
@@ -198,7 +209,6 @@ double DrawIso(SvgWriter& w, const Ctx& c, double ox, double oy) {
   return height;
 }
 
-
 // An orthographic view of the whole load: `along` is the axis the viewer
 // looks along (1 = from +y, the front view; 0 = from +x, the side view).
 // Returns {width, height} in px.
@@ -219,9 +229,13 @@ Point2 DrawElevation(SvgWriter& w, const Ctx& c, int along, double so, double ox
                {"data-height-mm", std::to_string(c.limit)}});
   w.Text(ox, oy - 5, front ? "front (from +y, x to the left)" : "side (from +x)",
          {{"font-size", "11"}, {"font-weight", "bold"}});
-  w.Empty("rect", {{"x", Num(ox)}, {"y", Num(Y(0))},
-                   {"width", Num(span * so)}, {"height", Num(c.deck * so)},
-                   {"class", "deck"}, {"fill", kDeckColour}, {"stroke", "#6b5434"}});
+  w.Empty("rect", {{"x", Num(ox)},
+                   {"y", Num(Y(0))},
+                   {"width", Num(span * so)},
+                   {"height", Num(c.deck * so)},
+                   {"class", "deck"},
+                   {"fill", kDeckColour},
+                   {"stroke", "#6b5434"}});
   w.Empty("rect", {{"class", "outline"},
                    {"x", Num(ox)},
                    {"y", Num(Y(c.limit))},
@@ -287,14 +301,19 @@ std::vector<Band> Bands(const Ctx& c) {
   if (static_cast<int>(levels.size()) <= max_views) {
     for (size_t k = 0; k < levels.size(); ++k) {
       const int64_t hi = k + 1 < levels.size() ? levels[k + 1] : INT64_MAX;
-      bands.push_back({levels[k], hi, "layer " + std::to_string(k + 1) + ": base z " + Mm(levels[k]), {}});
+      bands.push_back(
+          {levels[k], hi, "layer " + std::to_string(k + 1) + ": base z " + Mm(levels[k]), {}});
     }
   } else {
     const int64_t top = std::max<int64_t>(1, c.top);
     for (int k = 0; k < max_views; ++k) {
-      const int64_t lo = top * k / max_views, hi = k + 1 < max_views ? top * (k + 1) / max_views : INT64_MAX;
-      bands.push_back({lo, hi, "band " + std::to_string(k + 1) + ": base z " + Num(lo) + "-" +
-                                   Num(std::min(hi, top)) + " mm", {}});
+      const int64_t lo = top * k / max_views,
+                    hi = k + 1 < max_views ? top * (k + 1) / max_views : INT64_MAX;
+      bands.push_back({lo,
+                       hi,
+                       "band " + std::to_string(k + 1) + ": base z " + Num(lo) + "-" +
+                           Num(std::min(hi, top)) + " mm",
+                       {}});
     }
   }
   for (int i = 0; i < static_cast<int>(ps.size()); ++i) {
@@ -374,16 +393,25 @@ Point2 DrawTransport(SvgWriter& w, const Ctx& c, double ox, double oy) {
   double max_g = 0.5;
   for (const auto& d : t) max_g = std::max(max_g, d.held_g);
   w.Open("g", {{"class", "transport"}});
-  w.Text(ox, oy + 10, "transport test: level held per direction", {{"font-size", "11"}, {"font-weight", "bold"}});
-  w.Empty("rect", {{"x", Num(x0)}, {"y", Num(y0)}, {"width", Num(rw)}, {"height", Num(rh)},
-                   {"fill", "#efe4cf"}, {"stroke", "#6b5434"}});
+  w.Text(ox, oy + 10, "transport test: level held per direction",
+         {{"font-size", "11"}, {"font-weight", "bold"}});
+  w.Empty("rect", {{"x", Num(x0)},
+                   {"y", Num(y0)},
+                   {"width", Num(rw)},
+                   {"height", Num(rh)},
+                   {"fill", "#efe4cf"},
+                   {"stroke", "#6b5434"}});
   for (const auto& d : t) {
     // Top view: x to the right, y up.
     double dx = 0, dy = 0;
-    if (d.direction == "+x") dx = 1;
-    else if (d.direction == "-x") dx = -1;
-    else if (d.direction == "+y") dy = -1;
-    else if (d.direction == "-y") dy = 1;
+    if (d.direction == "+x")
+      dx = 1;
+    else if (d.direction == "-x")
+      dx = -1;
+    else if (d.direction == "+y")
+      dy = -1;
+    else if (d.direction == "-y")
+      dy = 1;
     const double sx = x0 + rw / 2 + dx * rw / 2, sy = y0 + rh / 2 + dy * rh / 2;
     const double len = reach * d.held_g / max_g;
     const double ex = sx + dx * len, ey = sy + dy * len;
@@ -393,10 +421,16 @@ Point2 DrawTransport(SvgWriter& w, const Ctx& c, double ox, double oy) {
     w.Title(d.direction + ": held " + g + (d.reason.empty() ? "" : " (" + d.reason + ")"));
     if (len > 0.5) {
       const double hx = -dy * 4, hy = dx * 4;  // arrow head half width
-      w.Empty("line", {{"x1", Num(sx)}, {"y1", Num(sy)}, {"x2", Num(ex)}, {"y2", Num(ey)},
-                       {"stroke", "#1f4e79"}, {"stroke-width", "3"}});
-      w.Empty("polygon", {{"points", Points({{ex + dx * 7, ey + dy * 7}, {ex + hx, ey + hy}, {ex - hx, ey - hy}})},
-                          {"fill", "#1f4e79"}});
+      w.Empty("line", {{"x1", Num(sx)},
+                       {"y1", Num(sy)},
+                       {"x2", Num(ex)},
+                       {"y2", Num(ey)},
+                       {"stroke", "#1f4e79"},
+                       {"stroke-width", "3"}});
+      w.Empty(
+          "polygon",
+          {{"points", Points({{ex + dx * 7, ey + dy * 7}, {ex + hx, ey + hy}, {ex - hx, ey - hy}})},
+           {"fill", "#1f4e79"}});
     }
     const double lx = ex + dx * 10 + (dy != 0 ? 6 : 0), ly = ey + dy * 12 + (dx != 0 ? 4 : 0);
     w.Text(lx, ly, d.direction + " " + g,
@@ -440,8 +474,13 @@ Point2 DrawLegend(SvgWriter& w, const Ctx& c, double ox, double oy) {
                  {"data-label", e.label},
                  {"data-colour", e.colour.Hex()},
                  {"data-count", std::to_string(e.count)}});
-    w.Empty("rect", {{"x", Num(ox)}, {"y", Num(y - 10)}, {"width", "12"}, {"height", "12"},
-                     {"fill", e.colour.Hex()}, {"stroke", kStroke}, {"stroke-width", "0.6"}});
+    w.Empty("rect", {{"x", Num(ox)},
+                     {"y", Num(y - 10)},
+                     {"width", "12"},
+                     {"height", "12"},
+                     {"fill", e.colour.Hex()},
+                     {"stroke", kStroke},
+                     {"stroke-width", "0.6"}});
     std::string text = e.label;
     if (e.count > 0) text += "  (" + std::to_string(e.count) + (e.count == 1 ? " box)" : " boxes)");
     if (!e.detail.empty()) text += "  " + e.detail;
@@ -455,7 +494,8 @@ Point2 DrawLegend(SvgWriter& w, const Ctx& c, double ox, double oy) {
     line("replay: no report in the plan");
   } else {
     const ReplayMarks& r = *sc.replay;
-    line(std::string("replay: ") + VerdictName(r.verdict) + (r.reason.empty() ? "" : " (" + r.reason + ")"),
+    line(std::string("replay: ") + VerdictName(r.verdict) +
+             (r.reason.empty() ? "" : " (" + r.reason + ")"),
          {{"class", "verdict"},
           {"font-weight", "bold"},
           {"fill", r.verdict == Verdict::kUnstable ? kLimitRed : "#111111"}});
@@ -484,7 +524,8 @@ Point2 DrawLegend(SvgWriter& w, const Ctx& c, double ox, double oy) {
       }
       line(text, {{"class", "moved-line"}, {"fill", kLimitRed}});
     }
-    if (moved.size() > kMaxMoved) line("... and " + std::to_string(moved.size() - kMaxMoved) + " more moved");
+    if (moved.size() > kMaxMoved)
+      line("... and " + std::to_string(moved.size() - kMaxMoved) + " more moved");
   }
   w.Close("g");
   return {width, y - oy};
@@ -493,7 +534,8 @@ Point2 DrawLegend(SvgWriter& w, const Ctx& c, double ox, double oy) {
 // One pallet panel at (ox, oy); returns {width, height}.
 Point2 DrawPanel(SvgWriter& w, const PalletScene& sc, int index, int count,
                  const RenderOptions& options, double ox, double oy) {
-  Ctx c{sc, options, ColourPallet(sc, options.colour_by), ComputeSupport(sc.placements), 0, 0, 0, 0, {}};
+  Ctx c{sc, options, ColourPallet(sc, options.colour_by), ComputeSupport(sc.placements), 0, 0, 0,
+        0,  100, {}};
   c.length = sc.pallet.length_mm;
   c.width = sc.pallet.width_mm;
   c.limit = sc.pallet.max_load_height_mm;
@@ -514,10 +556,12 @@ Point2 DrawPanel(SvgWriter& w, const PalletScene& sc, int index, int count,
                {"data-boxes", std::to_string(sc.placements.size())},
                {"data-verdict", sc.replay ? VerdictName(sc.replay->verdict) : "NONE"}});
   std::string title = sc.title.empty() ? "pallet" : sc.title;
-  if (count > 1) title += "  (pallet " + std::to_string(index + 1) + " of " + std::to_string(count) + ")";
+  if (count > 1)
+    title += "  (pallet " + std::to_string(index + 1) + " of " + std::to_string(count) + ")";
   w.Text(ox, oy + 16, title, {{"class", "title"}, {"font-size", "16"}, {"font-weight", "bold"}});
   char sub[256];
-  std::snprintf(sub, sizeof sub, "deck %lld x %lld mm, height limit %lld mm; %zu boxes, %.1f kg, load top %lld mm",
+  std::snprintf(sub, sizeof sub,
+                "deck %lld x %lld mm, height limit %lld mm; %zu boxes, %.1f kg, load top %lld mm",
                 static_cast<long long>(c.length), static_cast<long long>(c.width),
                 static_cast<long long>(c.limit), sc.placements.size(), grams / 1000.0,
                 static_cast<long long>(c.top));
@@ -572,13 +616,15 @@ std::string DescribeBox(const PalletScene& scene, int index, const std::string& 
   const Placement& p = scene.placements[index];
   char kg[32];
   std::snprintf(kg, sizeof kg, "%.2f kg", p.weight_g / 1000.0);
-  std::string s = "seq " + std::to_string(p.seq) + ", sku " + p.sku + ", " + kg + ", support " + support;
+  std::string s =
+      "seq " + std::to_string(p.seq) + ", sku " + p.sku + ", " + kg + ", support " + support;
   if (scene.robot) s += std::string(", approach ") + ApproachSideName(p.approach);
   if (scene.replay && index < static_cast<int>(scene.replay->boxes.size())) {
     const ReplayMarks::Motion& m = scene.replay->boxes[index];
     if (m.moved || scene.replay->first_moved == index) {
       s += std::string(scene.replay->first_moved == index ? ", first mover" : "") + ", moved " +
-           Mm(m.displacement_mm) + ", " + Num(m.rotation_deg) + " degrees" + (m.fell ? ", fell" : "");
+           Mm(m.displacement_mm) + ", " + Num(m.rotation_deg) + " degrees" +
+           (m.fell ? ", fell" : "");
     }
   }
   return s;
@@ -593,24 +639,16 @@ std::string PalletsSvg(const std::vector<PalletScene>& pallets, const RenderOpti
     width = std::max(width, size.x);
     y += size.y + kGap;
     if (i + 1 < pallets.size()) {
-      body.Empty("line", {{"x1", Num(kMargin)}, {"y1", Num(y - kGap / 2)}, {"x2", Num(kMargin + width)},
-                          {"y2", Num(y - kGap / 2)}, {"stroke", "#cccccc"}});
+      body.Empty("line", {{"x1", Num(kMargin)},
+                          {"y1", Num(y - kGap / 2)},
+                          {"x2", Num(kMargin + width)},
+                          {"y2", Num(y - kGap / 2)},
+                          {"stroke", "#cccccc"}});
     }
   }
   const double w = std::ceil(width + 2 * kMargin), h = std::ceil(y - kGap + kMargin);
-  SvgWriter doc;
-  doc.Raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-  doc.Open("svg", {{"xmlns", "http://www.w3.org/2000/svg"},
-                   {"width", Num(w)},
-                   {"height", Num(h)},
-                   {"viewBox", "0 0 " + Num(w) + " " + Num(h)},
-                   {"font-family", kFontFamily},
-                   {"class", "palletplan-render"},
-                   {"data-pallets", std::to_string(pallets.size())}});
-  doc.Empty("rect", {{"class", "background"}, {"width", Num(w)}, {"height", Num(h)}, {"fill", "#ffffff"}});
-  doc.Raw(body.str());
-  doc.Close("svg");
-  return std::move(doc.str());
+  return SvgDocument(body.str(), w, h, kFontFamily,
+                     {"data-pallets", std::to_string(pallets.size())});
 }
 
 }  // namespace palletplan::render

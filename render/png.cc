@@ -34,8 +34,8 @@ cairo_status_t Append(void* closure, const unsigned char* data, unsigned int len
 
 absl::StatusOr<std::string> SvgToPng(const std::string& svg) {
   GError* error = nullptr;
-  std::unique_ptr<RsvgHandle, GObjectFree> handle(rsvg_handle_new_from_data(
-      reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error));
+  std::unique_ptr<RsvgHandle, GObjectFree> handle(
+      rsvg_handle_new_from_data(reinterpret_cast<const guint8*>(svg.data()), svg.size(), &error));
   if (!handle) return GError_("librsvg cannot read the SVG", error);
   gdouble width = 0, height = 0;
   if (!rsvg_handle_get_intrinsic_size_in_pixels(handle.get(), &width, &height)) {

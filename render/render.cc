@@ -5,8 +5,8 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
-#include <cstring>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 
 #include "render/html_page.h"
@@ -17,9 +17,12 @@ namespace palletplan::render {
 
 const char* VerdictName(Verdict v) {
   switch (v) {
-    case Verdict::kNotRun: return "NOT_RUN";
-    case Verdict::kStable: return "STABLE";
-    case Verdict::kUnstable: return "UNSTABLE";
+    case Verdict::kNotRun:
+      return "NOT_RUN";
+    case Verdict::kStable:
+      return "STABLE";
+    case Verdict::kUnstable:
+      return "UNSTABLE";
   }
   return "NOT_RUN";
 }
@@ -35,17 +38,20 @@ absl::StatusOr<Format> FormatFromPath(const std::string& path, const std::string
   if (ext == "svg") return Format::kSvg;
   if (ext == "png") return Format::kPng;
   if (ext == "html" || ext == "htm") return Format::kHtml;
-  return absl::InvalidArgumentError(field + ": the extension picks the picture: .svg, .png or .html, got \"" +
-                                    path + "\"");
+  return absl::InvalidArgumentError(
+      field + ": the extension picks the picture: .svg, .png or .html, got \"" + path + "\"");
 }
 
 absl::StatusOr<std::string> RenderPallets(const std::vector<PalletScene>& pallets, Format format,
                                           const RenderOptions& options) {
   if (pallets.empty()) return absl::InvalidArgumentError("pallets: nothing to draw");
   switch (format) {
-    case Format::kSvg: return PalletsSvg(pallets, options);
-    case Format::kPng: return SvgToPng(PalletsSvg(pallets, options));
-    case Format::kHtml: return PalletsHtml(pallets, options);
+    case Format::kSvg:
+      return PalletsSvg(pallets, options);
+    case Format::kPng:
+      return SvgToPng(PalletsSvg(pallets, options));
+    case Format::kHtml:
+      return PalletsHtml(pallets, options);
   }
   return absl::InvalidArgumentError("format: unknown");
 }
@@ -53,9 +59,12 @@ absl::StatusOr<std::string> RenderPallets(const std::vector<PalletScene>& pallet
 absl::StatusOr<std::string> RenderTruss(const TrussScene& truss, Format format,
                                         const RenderOptions& options) {
   switch (format) {
-    case Format::kSvg: return TrussSvg(truss, options);
-    case Format::kPng: return SvgToPng(TrussSvg(truss, options));
-    case Format::kHtml: return TrussHtml(truss, options);
+    case Format::kSvg:
+      return TrussSvg(truss, options);
+    case Format::kPng:
+      return SvgToPng(TrussSvg(truss, options));
+    case Format::kHtml:
+      return TrussHtml(truss, options);
   }
   return absl::InvalidArgumentError("format: unknown");
 }

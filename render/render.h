@@ -28,8 +28,7 @@ enum class Format { kSvg, kPng, kHtml };
 
 // The format for an output path by its extension (.svg, .png, .html or
 // .htm, any case). INVALID_ARGUMENT naming `field` otherwise.
-absl::StatusOr<Format> FormatFromPath(const std::string& path,
-                                      const std::string& field = "output");
+absl::StatusOr<Format> FormatFromPath(const std::string& path, const std::string& field = "output");
 
 enum class ColourBy {
   kSku,           // one colour per sku, with a legend (default)

@@ -30,8 +30,8 @@ const char* VerdictName(Verdict v);  // "NOT_RUN", "STABLE", "UNSTABLE"
 // Verification / physics::StabilityReport).
 struct ReplayMarks {
   Verdict verdict = Verdict::kNotRun;
-  std::string reason;           // why UNSTABLE / NOT_RUN
-  int first_moved = -1;         // index into PalletScene::placements, -1 = none
+  std::string reason;              // why UNSTABLE / NOT_RUN
+  int first_moved = -1;            // index into PalletScene::placements, -1 = none
   double max_displacement_mm = 0;  // the verdict's thresholds (0 = unknown)
   double max_rotation_deg = 0;
   struct Motion {
@@ -84,7 +84,7 @@ struct TrussBinScene {
   std::vector<TrussPartScene> parts;  // placement order
   Verdict verdict = Verdict::kNotRun;
   std::string reason;
-  std::string first_moved_part;  // part id, empty = none
+  std::string first_moved_part;    // part id, empty = none
   double max_displacement_mm = 0;  // largest displacement of any part, measured
 };
 

@@ -20,11 +20,21 @@ std::string XmlEscape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
       default:
         // Control characters are not allowed in XML 1.0.
         if (static_cast<unsigned char>(c) < 0x20 && c != '\t' && c != '\n' && c != '\r') {
@@ -79,6 +89,27 @@ void SvgWriter::Title(std::string_view text) {
   out_ += "<title>";
   out_ += XmlEscape(text);
   out_ += "</title>";
+}
+
+std::string SvgDocument(std::string_view body, double width, double height,
+                        std::string_view font_family, const Attr& attr, std::string_view defs) {
+  SvgWriter doc;
+  doc.Raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+  doc.Open("svg", {{"xmlns", "http://www.w3.org/2000/svg"},
+                   {"width", Num(width)},
+                   {"height", Num(height)},
+                   {"viewBox", "0 0 " + Num(width) + " " + Num(height)},
+                   {"font-family", std::string(font_family)},
+                   {"class", "palletplan-render"},
+                   attr});
+  doc.Raw(defs);
+  doc.Empty("rect", {{"class", "background"},
+                     {"width", Num(width)},
+                     {"height", Num(height)},
+                     {"fill", "#ffffff"}});
+  doc.Raw(body);
+  doc.Close("svg");
+  return std::move(doc.str());
 }
 
 }  // namespace palletplan::render

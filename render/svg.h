@@ -18,6 +18,12 @@ struct Attr {
   std::string value;  // unescaped; the writer escapes it
 };
 
+// A whole SVG document of `width` x `height` px: the XML declaration, the
+// <svg> element with `font_family`, class "palletplan-render" and `attr`,
+// then `defs` (raw markup, may be empty), a white background and `body`.
+std::string SvgDocument(std::string_view body, double width, double height,
+                        std::string_view font_family, const Attr& attr, std::string_view defs = "");
+
 class SvgWriter {
  public:
   // <tag a="v" ...>

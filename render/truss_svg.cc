@@ -21,7 +21,7 @@ constexpr char kEndRed[] = "#c0392b";
 constexpr char kInsideLine[] = "#5a0000";
 
 struct BinGeometry {
-  double s = 1;          // px per mm along x and y
+  double s = 1;               // px per mm along x and y
   double xmin = 0, xmax = 0;  // drawn x range, mm (bin plus overhang)
   double ox = 0;
   double X(double x) const { return ox + (x - xmin) * s; }
@@ -91,14 +91,28 @@ double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, c
                {"data-width-mm", std::to_string(t.bin_width_mm)}});
   w.Text(g.ox, oy - 5, "top view (x along the bin, left half y >= W/2 at the top)",
          {{"font-size", "11"}, {"font-weight", "bold"}});
-  w.Empty("rect", {{"class", "outline"}, {"x", Num(g.X(0))}, {"y", Num(Y(W))}, {"width", Num(L * s)},
-                   {"height", Num(W * s)}, {"fill", "#f3efe4"}, {"stroke", "#666666"}});
+  w.Empty("rect", {{"class", "outline"},
+                   {"x", Num(g.X(0))},
+                   {"y", Num(Y(W))},
+                   {"width", Num(L * s)},
+                   {"height", Num(W * s)},
+                   {"fill", "#f3efe4"},
+                   {"stroke", "#666666"}});
   for (double y : {0.0, W}) {  // side walls
-    w.Empty("line", {{"class", "wall"}, {"x1", Num(g.X(0))}, {"y1", Num(Y(y))}, {"x2", Num(g.X(L))},
-                     {"y2", Num(Y(y))}, {"stroke", "#555555"}, {"stroke-width", "4"}});
+    w.Empty("line", {{"class", "wall"},
+                     {"x1", Num(g.X(0))},
+                     {"y1", Num(Y(y))},
+                     {"x2", Num(g.X(L))},
+                     {"y2", Num(Y(y))},
+                     {"stroke", "#555555"},
+                     {"stroke-width", "4"}});
   }
-  w.Empty("line", {{"class", "half"}, {"x1", Num(g.X(g.xmin))}, {"y1", Num(Y(W / 2))},
-                   {"x2", Num(g.X(g.xmax))}, {"y2", Num(Y(W / 2))}, {"stroke", "#0066cc"},
+  w.Empty("line", {{"class", "half"},
+                   {"x1", Num(g.X(g.xmin))},
+                   {"y1", Num(Y(W / 2))},
+                   {"x2", Num(g.X(g.xmax))},
+                   {"y2", Num(Y(W / 2))},
+                   {"stroke", "#0066cc"},
                    {"stroke-dasharray", "6,4"}});
   std::vector<const TrussPartScene*> parts;
   for (const TrussPartScene& p : bin.parts) parts.push_back(&p);
@@ -109,7 +123,9 @@ double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, c
     const double y0 = Y(p->box.max_y()), y1 = Y(p->box.y);
     w.Open("g", {{"class", first ? "part moved first-mover" : "part"}, {"data-part", p->part_id}});
     w.Title(PartTitle(t, *p));
-    w.Empty("rect", {{"x", Num(g.X(p->box.x))}, {"y", Num(y0)}, {"width", Num(p->box.size_x * s)},
+    w.Empty("rect", {{"x", Num(g.X(p->box.x))},
+                     {"y", Num(y0)},
+                     {"width", Num(p->box.size_x * s)},
                      {"height", Num(y1 - y0)},
                      {"fill", first ? kMovedRed.Hex() : TrussRoleColour(p->role, p->layer).Hex()},
                      {"stroke", first ? "#000000" : kStroke},
@@ -124,11 +140,16 @@ double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, c
     w.Close("g");
   }
   for (double x : {0.0, L}) {  // open ends
-    w.Empty("line", {{"class", "open-end"}, {"x1", Num(g.X(x))}, {"y1", Num(Y(W) - 8)},
-                     {"x2", Num(g.X(x))}, {"y2", Num(Y(0) + 8)}, {"stroke", kEndRed},
+    w.Empty("line", {{"class", "open-end"},
+                     {"x1", Num(g.X(x))},
+                     {"y1", Num(Y(W) - 8)},
+                     {"x2", Num(g.X(x))},
+                     {"y2", Num(Y(0) + 8)},
+                     {"stroke", kEndRed},
                      {"stroke-dasharray", "4,3"}});
   }
-  w.Text(g.X(0), Y(0) + 20, "x = 0 (open)", {{"font-size", "10"}, {"text-anchor", "middle"}, {"fill", kEndRed}});
+  w.Text(g.X(0), Y(0) + 20, "x = 0 (open)",
+         {{"font-size", "10"}, {"text-anchor", "middle"}, {"fill", kEndRed}});
   w.Text(g.X(L), Y(0) + 20, "x = L = " + Num(L) + " mm (open)",
          {{"font-size", "10"}, {"text-anchor", "middle"}, {"fill", kEndRed}});
   w.Text(g.X(g.xmax) + 6, Y(W * 0.75) + 4, "LEFT", {{"font-size", "10"}, {"fill", "#0066cc"}});
@@ -139,8 +160,9 @@ double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, c
 
 // A side view of one half, seen from y < 0 (x to the right, z up), z drawn
 // `exaggeration` times the x scale.
-double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, const BinGeometry& g,
-                   truss::PartSide half, double zmax, double exaggeration, double oy) {
+double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin,
+                   const BinGeometry& g, truss::PartSide half, double zmax, double exaggeration,
+                   double oy) {
   const double L = t.bin_length_mm, sz = g.s * exaggeration;
   const double title_h = 16;
   oy += title_h;
@@ -153,13 +175,23 @@ double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, 
                {"data-z-px-per-mm", std::to_string(sz)},
                {"data-length-mm", std::to_string(t.bin_length_mm)}});
   w.Text(g.ox, oy - 5,
-         std::string("side view, ") + truss::PartSideName(half) + " half, seen from y < 0 (z drawn " +
-             Num(exaggeration) + "x)",
+         std::string("side view, ") + truss::PartSideName(half) +
+             " half, seen from y < 0 (z drawn " + Num(exaggeration) + "x)",
          {{"font-size", "11"}, {"font-weight", "bold"}});
-  w.Empty("rect", {{"class", "outline"}, {"x", Num(g.X(0))}, {"y", Num(Y(zmax))}, {"width", Num(L * g.s)},
-                   {"height", Num(zmax * sz)}, {"fill", "none"}, {"stroke", "#bbbbbb"}});
-  w.Empty("line", {{"class", "floor"}, {"x1", Num(g.X(0))}, {"y1", Num(Y(0) + 2)}, {"x2", Num(g.X(L))},
-                   {"y2", Num(Y(0) + 2)}, {"stroke", "#555555"}, {"stroke-width", "4"}});
+  w.Empty("rect", {{"class", "outline"},
+                   {"x", Num(g.X(0))},
+                   {"y", Num(Y(zmax))},
+                   {"width", Num(L * g.s)},
+                   {"height", Num(zmax * sz)},
+                   {"fill", "none"},
+                   {"stroke", "#bbbbbb"}});
+  w.Empty("line", {{"class", "floor"},
+                   {"x1", Num(g.X(0))},
+                   {"y1", Num(Y(0) + 2)},
+                   {"x2", Num(g.X(L))},
+                   {"y2", Num(Y(0) + 2)},
+                   {"stroke", "#555555"},
+                   {"stroke-width", "4"}});
   std::vector<const TrussPartScene*> parts;
   for (const TrussPartScene& p : bin.parts) {
     if (p.side == half) parts.push_back(&p);
@@ -171,7 +203,9 @@ double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, 
     const double y0 = Y(p->box.max_z()), y1 = Y(p->box.z);
     w.Open("g", {{"class", first ? "part moved first-mover" : "part"}, {"data-part", p->part_id}});
     w.Title(PartTitle(t, *p));
-    w.Empty("rect", {{"x", Num(g.X(p->box.x))}, {"y", Num(y0)}, {"width", Num(p->box.size_x * g.s)},
+    w.Empty("rect", {{"x", Num(g.X(p->box.x))},
+                     {"y", Num(y0)},
+                     {"width", Num(p->box.size_x * g.s)},
                      {"height", Num(y1 - y0)},
                      {"fill", first ? kMovedRed.Hex() : TrussRoleColour(p->role, p->layer).Hex()},
                      {"stroke", first ? "#000000" : kStroke},
@@ -180,8 +214,12 @@ double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, 
     w.Close("g");
   }
   for (double x : {0.0, L}) {
-    w.Empty("line", {{"class", "open-end"}, {"x1", Num(g.X(x))}, {"y1", Num(Y(zmax) - 4)},
-                     {"x2", Num(g.X(x))}, {"y2", Num(Y(0) + 6)}, {"stroke", kEndRed},
+    w.Empty("line", {{"class", "open-end"},
+                     {"x1", Num(g.X(x))},
+                     {"y1", Num(Y(zmax) - 4)},
+                     {"x2", Num(g.X(x))},
+                     {"y2", Num(Y(0) + 6)},
+                     {"stroke", kEndRed},
                      {"stroke-dasharray", "4,3"}});
   }
   w.Close("g");
@@ -207,11 +245,14 @@ double DrawBin(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin,
                {"data-parts", std::to_string(bin.parts.size())},
                {"data-verdict", VerdictName(bin.verdict)}});
   std::string head = "bin " + std::to_string(bin.bin) + " (slot " + std::to_string(bin.slot) +
-                     ", truss " + bin.truss_id + "): " + std::to_string(bin.parts.size()) + " parts" +
-                     (bin.complete ? ", complete" : ", not complete") + ", " + VerdictName(bin.verdict);
+                     ", truss " + bin.truss_id + "): " + std::to_string(bin.parts.size()) +
+                     " parts" + (bin.complete ? ", complete" : ", not complete") + ", " +
+                     VerdictName(bin.verdict);
   if (!bin.reason.empty()) head += " (" + bin.reason + ")";
   w.Text(ox, oy + 14, head,
-         {{"class", "verdict"}, {"font-size", "13"}, {"font-weight", "bold"},
+         {{"class", "verdict"},
+          {"font-size", "13"},
+          {"font-weight", "bold"},
           {"fill", bin.verdict == Verdict::kUnstable ? kEndRed : "#111111"}});
   double y = oy + 20;
   if (!bin.first_moved_part.empty()) {
@@ -242,50 +283,47 @@ std::string TrussSvg(const TrussScene& t, const RenderOptions& options) {
             {{"class", "title"}, {"font-size", "16"}, {"font-weight", "bold"}});
   y += 26;
   // Legend: roles, then the marks.
-  static constexpr truss::PartRole kRoles[] = {truss::PartRole::kTopChord, truss::PartRole::kBottomChord,
-                                               truss::PartRole::kWebMiddle, truss::PartRole::kWebSide};
+  static constexpr truss::PartRole kRoles[] = {
+      truss::PartRole::kTopChord, truss::PartRole::kBottomChord, truss::PartRole::kWebMiddle,
+      truss::PartRole::kWebSide};
   body.Open("g", {{"class", "legend"}, {"font-size", "11"}});
   double x = kMargin;
   for (truss::PartRole role : kRoles) {
     const std::string name = truss::PartRoleName(role);
-    body.Open("g", {{"class", "legend-entry"}, {"data-label", name},
+    body.Open("g", {{"class", "legend-entry"},
+                    {"data-label", name},
                     {"data-colour", TrussRoleColour(role, 1).Hex()}});
-    body.Empty("rect", {{"x", Num(x)}, {"y", Num(y)}, {"width", "14"}, {"height", "10"},
-                        {"fill", TrussRoleColour(role, 1).Hex()}, {"stroke", kStroke}});
+    body.Empty("rect", {{"x", Num(x)},
+                        {"y", Num(y)},
+                        {"width", "14"},
+                        {"height", "10"},
+                        {"fill", TrussRoleColour(role, 1).Hex()},
+                        {"stroke", kStroke}});
     body.Text(x + 18, y + 9, name);
     body.Close("g");
     x += 34 + name.size() * 7.5;
   }
-  body.Text(kMargin, y + 26, "paler = higher layer; hatched = overhang past an open end; red = first mover",
+  body.Text(kMargin, y + 26,
+            "paler = higher layer; hatched = overhang past an open end; red = first mover",
             {{"fill", "#444444"}});
-  body.Text(kMargin, y + 41,
-            "dark line across a part = where " + Num(100 * t.min_inside_fraction) +
-                " % of its length is reached from its inner end (inside the bin when the rule holds)",
-            {{"fill", "#444444"}});
+  body.Text(
+      kMargin, y + 41,
+      "dark line across a part = where " + Num(100 * t.min_inside_fraction) +
+          " % of its length is reached from its inner end (inside the bin when the rule holds)",
+      {{"fill", "#444444"}});
   body.Close("g");
   y += 58;
   for (const TrussBinScene& bin : t.bins) {
     y += DrawBin(body, t, bin, options, kMargin, y, &width) + kGap;
   }
   const double w = std::ceil(width + 2 * kMargin), h = std::ceil(y);
-  SvgWriter doc;
-  doc.Raw("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-  doc.Open("svg", {{"xmlns", "http://www.w3.org/2000/svg"},
-                   {"width", Num(w)},
-                   {"height", Num(h)},
-                   {"viewBox", "0 0 " + Num(w) + " " + Num(h)},
-                   {"font-family", kFontFamily},
-                   {"class", "palletplan-render"},
-                   {"data-bins", std::to_string(t.bins.size())}});
-  doc.Raw(
-      "<defs><pattern id=\"overhang-hatch\" width=\"6\" height=\"6\" patternUnits=\"userSpaceOnUse\" "
+  return SvgDocument(
+      body.str(), w, h, kFontFamily, {"data-bins", std::to_string(t.bins.size())},
+      "<defs><pattern id=\"overhang-hatch\" width=\"6\" height=\"6\" "
+      "patternUnits=\"userSpaceOnUse\" "
       "patternTransform=\"rotate(45)\"><rect width=\"6\" height=\"6\" fill=\"#ffffff\" "
       "fill-opacity=\"0.35\"/><line x1=\"0\" y1=\"0\" x2=\"0\" y2=\"6\" stroke=\"#000000\" "
       "stroke-width=\"1.4\"/></pattern></defs>\n");
-  doc.Empty("rect", {{"class", "background"}, {"width", Num(w)}, {"height", Num(h)}, {"fill", "#ffffff"}});
-  doc.Raw(body.str());
-  doc.Close("svg");
-  return std::move(doc.str());
 }
 
 }  // namespace palletplan::render

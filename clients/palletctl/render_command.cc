@@ -45,7 +45,8 @@ int RunRender(const GlobalOptions& global, const RenderArgs& args) {
   if (truss_files > 0) {
     if (args.plan_paths.size() > 1) {
       return ReportLocalError(global, "bad command line",
-                              absl::InvalidArgumentError("plans: a truss plan is drawn alone"), kUsage);
+                              absl::InvalidArgumentError("plans: a truss plan is drawn alone"),
+                              kUsage);
     }
     v1::TrussPlan plan;
     if (absl::Status read = ReadJsonFile(args.plan_paths[0], &plan); !read.ok()) {
@@ -61,12 +62,14 @@ int RunRender(const GlobalOptions& global, const RenderArgs& args) {
   } else {
     std::vector<v1::Plan> plans(args.plan_paths.size());
     for (size_t i = 0; i < plans.size(); ++i) {
-      if (const int read = ReadAnyPlanFile(global, args.plan_paths[i], &plans[i]); read != kOk) return read;
+      if (const int read = ReadAnyPlanFile(global, args.plan_paths[i], &plans[i]); read != kOk)
+        return read;
     }
     absl::StatusOr<v1::PlanPalletRequest> order;
     if (!args.order_path.empty()) {
       order = ReadPlanRequestFile(args.order_path);
-      if (!order.ok()) return ReportLocalError(global, "cannot read order", order.status(), kInvalidInput);
+      if (!order.ok())
+        return ReportLocalError(global, "cannot read order", order.status(), kInvalidInput);
     }
     code = WritePlanPicture(global, args.flags, plans, args.order_path.empty() ? nullptr : &*order);
   }

@@ -7,7 +7,8 @@ namespace {
 
 int Write(const GlobalOptions& global, const RenderFlags& flags,
           const absl::StatusOr<std::string>& bytes) {
-  if (!bytes.ok()) return ReportLocalError(global, "cannot draw the picture", bytes.status(), kError);
+  if (!bytes.ok())
+    return ReportLocalError(global, "cannot draw the picture", bytes.status(), kError);
   if (absl::Status written = render::WritePictureFile(flags.path, *bytes); !written.ok()) {
     return ReportLocalError(global, "cannot write the picture", written, kError);
   }
@@ -68,7 +69,8 @@ int WritePlanPicture(const GlobalOptions& global, const RenderFlags& flags,
 int WriteTrussPicture(const GlobalOptions& global, const RenderFlags& flags,
                       const v1::TrussPlan& plan, const v1::PlanTrussRequest* job) {
   absl::StatusOr<render::TrussScene> scene = render::TrussSceneFromProto(plan, job);
-  if (!scene.ok()) return ReportLocalError(global, "cannot draw the truss plan", scene.status(), kInvalidInput);
+  if (!scene.ok())
+    return ReportLocalError(global, "cannot draw the truss plan", scene.status(), kInvalidInput);
   const absl::StatusOr<render::Format> format = render::FormatFromPath(flags.path);
   if (!format.ok()) return ReportLocalError(global, "bad picture name", format.status(), kUsage);
   return Write(global, flags, render::RenderTruss(*scene, *format, flags.Options()));

@@ -51,16 +51,18 @@ absl::StatusOr<std::string> HeadlessChromium::FindChromium() {
   const std::string path = env != nullptr && *env != '\0' ? env : "/usr/bin/chromium";
   struct stat st {};
   if (stat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || access(path.c_str(), X_OK) != 0) {
-    return absl::NotFoundError(path + ": no chromium there (Debian package chromium; "
-                                      "scripts/install-deps.sh installs it)");
+    return absl::NotFoundError(path +
+                               ": no chromium there (Debian package chromium; "
+                               "scripts/install-deps.sh installs it)");
   }
   return path;
 }
 
-absl::StatusOr<std::unique_ptr<HeadlessChromium>> HeadlessChromium::Start(const std::string& chromium,
-                                                                         int width, int height) {
+absl::StatusOr<std::unique_ptr<HeadlessChromium>> HeadlessChromium::Start(
+    const std::string& chromium, int width, int height) {
   std::unique_ptr<HeadlessChromium> c(new HeadlessChromium());
-  std::string dir = (std::filesystem::temp_directory_path() / "palletplan-chromium-XXXXXX").string();
+  std::string dir =
+      (std::filesystem::temp_directory_path() / "palletplan-chromium-XXXXXX").string();
   if (mkdtemp(dir.data()) == nullptr) {
     return absl::InternalError(absl::StrCat("mkdtemp: ", std::strerror(errno)));
   }
@@ -99,7 +101,8 @@ absl::StatusOr<std::unique_ptr<HeadlessChromium>> HeadlessChromium::Start(const 
   posix_spawnattr_init(&attr);
   posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);  // its own group, ended as one
   posix_spawnattr_setpgroup(&attr, 0);
-  const int spawned = posix_spawn(&c->pid_, chromium.c_str(), &actions, &attr, argv.data(), environ);
+  const int spawned =
+      posix_spawn(&c->pid_, chromium.c_str(), &actions, &attr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   posix_spawnattr_destroy(&attr);
   close(to[0]);
@@ -108,14 +111,15 @@ absl::StatusOr<std::unique_ptr<HeadlessChromium>> HeadlessChromium::Start(const 
   c->from_browser_ = from[0];
   if (spawned != 0) {
     c->pid_ = -1;
-    return absl::UnavailableError(absl::StrCat("cannot start ", chromium, ": ", std::strerror(spawned)));
+    return absl::UnavailableError(
+        absl::StrCat("cannot start ", chromium, ": ", std::strerror(spawned)));
   }
 
   // The first page target, attached in flat mode.
   absl::StatusOr<json> targets = c->Send("Target.getTargets", json::object(), true, 60);
   if (!targets.ok()) {
-    return absl::UnavailableError(absl::StrCat("chromium did not answer: ", targets.status().message(),
-                                               "; log: ", c->Log()));
+    return absl::UnavailableError(
+        absl::StrCat("chromium did not answer: ", targets.status().message(), "; log: ", c->Log()));
   }
   std::string target_id;
   for (const json& t : (*targets)["targetInfos"]) {
@@ -136,9 +140,9 @@ absl::StatusOr<std::unique_ptr<HeadlessChromium>> HeadlessChromium::Start(const 
   for (const char* domain : {"Page.enable", "Runtime.enable"}) {
     if (absl::StatusOr<json> r = c->Send(domain); !r.ok()) return r.status();
   }
-  absl::StatusOr<json> metrics = c->Send(
-      "Emulation.setDeviceMetricsOverride",
-      {{"width", width}, {"height", height}, {"deviceScaleFactor", 1}, {"mobile", false}});
+  absl::StatusOr<json> metrics =
+      c->Send("Emulation.setDeviceMetricsOverride",
+              {{"width", width}, {"height", height}, {"deviceScaleFactor", 1}, {"mobile", false}});
   if (!metrics.ok()) return metrics.status();
   return c;
 }
@@ -203,7 +207,8 @@ absl::StatusOr<json> HeadlessChromium::ReadAnswer(int id, double timeout_s) {
       if (message.contains("id")) {
         if (message["id"] != id) continue;  // an answer nobody waits for any more
         if (message.contains("error")) {
-          return absl::InvalidArgumentError(message["error"].value("message", message["error"].dump()));
+          return absl::InvalidArgumentError(
+              message["error"].value("message", message["error"].dump()));
         }
         return message.value("result", json::object());
       }
@@ -211,7 +216,8 @@ absl::StatusOr<json> HeadlessChromium::ReadAnswer(int id, double timeout_s) {
                          {"params", message.value("params", json::object())}});
     }
     const double left = timeout_s - SecondsSince(start);
-    if (left <= 0) return absl::DeadlineExceededError(absl::StrCat("no answer in ", timeout_s, " s"));
+    if (left <= 0)
+      return absl::DeadlineExceededError(absl::StrCat("no answer in ", timeout_s, " s"));
     pollfd pfd{from_browser_, POLLIN, 0};
     const int ready = poll(&pfd, 1, static_cast<int>(left * 1000) + 1);
     if (ready < 0 && errno != EINTR) return absl::UnavailableError(std::strerror(errno));
@@ -230,12 +236,14 @@ absl::StatusOr<json> HeadlessChromium::ReadAnswer(int id, double timeout_s) {
 absl::StatusOr<json> HeadlessChromium::Send(const std::string& method, json params, bool browser,
                                             double timeout_s) {
   const int id = next_id_++;
-  json message = {{"id", id}, {"method", method}, {"params", params.is_null() ? json::object() : params}};
+  json message = {
+      {"id", id}, {"method", method}, {"params", params.is_null() ? json::object() : params}};
   if (!browser) message["sessionId"] = session_;
   if (absl::Status w = Write(message); !w.ok()) return w;
   absl::StatusOr<json> answer = ReadAnswer(id, timeout_s);
   if (!answer.ok()) {
-    return absl::Status(answer.status().code(), method + ": " + std::string(answer.status().message()));
+    return absl::Status(answer.status().code(),
+                        method + ": " + std::string(answer.status().message()));
   }
   return answer;
 }
@@ -244,14 +252,17 @@ absl::Status HeadlessChromium::Navigate(const std::string& url, double timeout_s
   const size_t seen = events_.size();
   absl::StatusOr<json> r = Send("Page.navigate", {{"url", url}}, false, timeout_s);
   if (!r.ok()) return r.status();
-  if (r->contains("errorText")) return absl::UnavailableError(url + ": " + (*r)["errorText"].get<std::string>());
+  if (r->contains("errorText"))
+    return absl::UnavailableError(url + ": " + (*r)["errorText"].get<std::string>());
   const auto start = Clock::now();
   while (true) {
     for (size_t i = seen; i < events_.size(); ++i) {
       if (events_[i]["method"] == "Page.loadEventFired") return absl::OkStatus();
     }
     const double left = timeout_s - SecondsSince(start);
-    if (left <= 0) return absl::DeadlineExceededError(url + ": no load event in " + std::to_string(timeout_s) + " s");
+    if (left <= 0)
+      return absl::DeadlineExceededError(url + ": no load event in " + std::to_string(timeout_s) +
+                                         " s");
     // A cheap command lets the events in between arrive.
     absl::StatusOr<json> ping = Send("Runtime.evaluate", {{"expression", "1"}}, false, left);
     if (!ping.ok()) return ping.status();
@@ -260,8 +271,8 @@ absl::Status HeadlessChromium::Navigate(const std::string& url, double timeout_s
 }
 
 absl::StatusOr<json> HeadlessChromium::Evaluate(const std::string& expression, double timeout_s) {
-  absl::StatusOr<json> r =
-      Send("Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}}, false, timeout_s);
+  absl::StatusOr<json> r = Send(
+      "Runtime.evaluate", {{"expression", expression}, {"returnByValue", true}}, false, timeout_s);
   if (!r.ok()) return r.status();
   if (r->contains("exceptionDetails")) {
     const json& e = (*r)["exceptionDetails"];
@@ -279,7 +290,8 @@ absl::StatusOr<double> HeadlessChromium::WaitFor(const std::string& expression, 
     if (!v.ok()) return v.status();
     if (v->is_boolean() && v->get<bool>()) return SecondsSince(start);
     if (SecondsSince(start) > timeout_s) {
-      return absl::DeadlineExceededError(expression + ": not true after " + std::to_string(timeout_s) + " s");
+      return absl::DeadlineExceededError(expression + ": not true after " +
+                                         std::to_string(timeout_s) + " s");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

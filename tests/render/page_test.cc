@@ -53,7 +53,8 @@ class PageTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const absl::StatusOr<std::string> chromium = HeadlessChromium::FindChromium();
-    if (!chromium.ok()) GTEST_SKIP() << "chromium cannot be used here: " << chromium.status().message();
+    if (!chromium.ok())
+      GTEST_SKIP() << "chromium cannot be used here: " << chromium.status().message();
     absl::StatusOr<std::unique_ptr<HeadlessChromium>> browser =
         HeadlessChromium::Start(*chromium, kWidth, kHeight);
     ASSERT_TRUE(browser.ok()) << browser.status();
@@ -66,14 +67,16 @@ class PageTest : public ::testing::Test {
     absl::StatusOr<std::string> html = RenderPallets(scenes, Format::kHtml);
     EXPECT_TRUE(html.ok()) << html.status();
     const std::string path = ::testing::TempDir() + "render_page_" +
-                             ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".html";
+                             ::testing::UnitTest::GetInstance()->current_test_info()->name() +
+                             ".html";
     EXPECT_TRUE(WritePictureFile(path, *html).ok());
     const std::string url = "file://" + path;
     EXPECT_TRUE(browser_->Navigate(url).ok());
     const absl::StatusOr<double> ready = browser_->WaitFor(
         "document.body.dataset.ready === '1' || document.body.dataset.ready === 'error'", 60);
     EXPECT_TRUE(ready.ok()) << ready.status();
-    EXPECT_EQ(Eval("document.body.dataset.ready"), "1") << Eval("document.body.dataset.error || ''");
+    EXPECT_EQ(Eval("document.body.dataset.ready"), "1")
+        << Eval("document.body.dataset.error || ''");
     return url;
   }
 
@@ -120,30 +123,34 @@ TEST_F(PageTest, OpensOfflineAndDrawsEveryBoxInItsSkuColour) {
 }
 
 TEST_F(PageTest, ReadyMarkerCountsThePlansBoxesAndTheSliderStepsThroughThem) {
-  const PalletScene scene = Scene(kData + "/plans/planner_palDay1R1.plan.json", kData + "/orders/palDay1R1.json");
+  const PalletScene scene =
+      Scene(kData + "/plans/planner_palDay1R1.plan.json", kData + "/orders/palDay1R1.json");
   Open({scene});
   EXPECT_EQ(Eval("document.body.dataset.boxesDrawn"), std::to_string(scene.placements.size()));
   EXPECT_EQ(Eval("document.getElementById('step').max"), std::to_string(scene.placements.size()));
   // The slider, as a person moves it.
-  Eval("(function(){var s=document.getElementById('step');s.value=10;"
-       "s.dispatchEvent(new Event('input'));return 0;})()");
+  Eval(
+      "(function(){var s=document.getElementById('step');s.value=10;"
+      "s.dispatchEvent(new Event('input'));return 0;})()");
   EXPECT_EQ(Eval("document.body.dataset.boxesDrawn"), "10");
   // One step on: box 11 comes in from its approach side, then stays.
-  Eval("(function(){var s=document.getElementById('step');s.value=11;"
-       "s.dispatchEvent(new Event('input'));return 0;})()");
+  Eval(
+      "(function(){var s=document.getElementById('step');s.value=11;"
+      "s.dispatchEvent(new Event('input'));return 0;})()");
   ASSERT_TRUE(browser_->WaitFor("document.body.dataset.boxesDrawn === '11'", 10).ok());
 }
 
 TEST_F(PageTest, AClickShowsTheBoxesDetails) {
-  const PalletScene scene = Scene(kData + "/plans/planner_palDay1R1.plan.json", kData + "/orders/palDay1R1.json");
+  const PalletScene scene =
+      Scene(kData + "/plans/planner_palDay1R1.plan.json", kData + "/orders/palDay1R1.json");
   Open({scene});
   // The highest box's top is never hidden from a camera above the load.
   int top = 0;
   for (int i = 1; i < static_cast<int>(scene.placements.size()); ++i) {
     if (scene.placements[i].box.max_z() > scene.placements[top].box.max_z()) top = i;
   }
-  const nlohmann::json point =
-      nlohmann::json::parse(Eval("JSON.stringify(palletplan.screenPoint(" + std::to_string(top) + "))"));
+  const nlohmann::json point = nlohmann::json::parse(
+      Eval("JSON.stringify(palletplan.screenPoint(" + std::to_string(top) + "))"));
   ASSERT_TRUE(browser_->Click(point["x"], point["y"]).ok());
   const std::string info = Eval("document.getElementById('info').textContent");
   const Placement& p = scene.placements[top];
@@ -154,15 +161,17 @@ TEST_F(PageTest, AClickShowsTheBoxesDetails) {
 }
 
 TEST_F(PageTest, UnstableBoxesAreMarkedAndSeveralPalletsSwitch) {
-  const PalletScene unstable =
-      Scene(kData + "/render/tipping_tower.verified.plan.json", kData + "/render/tipping_tower.order.json");
+  const PalletScene unstable = Scene(kData + "/render/tipping_tower.verified.plan.json",
+                                     kData + "/render/tipping_tower.order.json");
   const PalletScene stable = FourSkus();
   Open({unstable, stable});
   EXPECT_EQ(Eval("document.body.dataset.panels"), "2");
   EXPECT_EQ(Eval("document.body.dataset.boxesDrawn"), std::to_string(unstable.placements.size()));
-  EXPECT_NE(Eval("document.getElementById('verdict').textContent").find("UNSTABLE"), std::string::npos);
+  EXPECT_NE(Eval("document.getElementById('verdict').textContent").find("UNSTABLE"),
+            std::string::npos);
   const std::string labels = Eval(
-      "Array.from(document.querySelectorAll('.label.moved')).map(function(e){return e.textContent}).join('|')");
+      "Array.from(document.querySelectorAll('.label.moved')).map(function(e){return "
+      "e.textContent}).join('|')");
   EXPECT_NE(labels.find("first mover seq 13"), std::string::npos) << labels;
   EXPECT_EQ(Eval("document.querySelectorAll('.label.moved').length"), "3");
   const absl::StatusOr<std::string> shot = browser_->Screenshot();

@@ -176,7 +176,8 @@ TEST(PaintIsometric, RandomDisjointScenesMatchRayCasting) {
     std::vector<Box> boxes;
     for (int tries = 0; tries < 400 && boxes.size() < 25; ++tries) {
       const Box b{pos(rng), pos(rng), pos(rng), len(rng), len(rng), len(rng)};
-      if (std::none_of(boxes.begin(), boxes.end(), [&](const Box& o) { return Interpenetrate(o, b); })) {
+      if (std::none_of(boxes.begin(), boxes.end(),
+                       [&](const Box& o) { return Interpenetrate(o, b); })) {
         boxes.push_back(b);
       }
     }

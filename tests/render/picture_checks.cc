@@ -41,8 +41,9 @@ struct SvgDoc::Impl {
 std::unique_ptr<SvgDoc> SvgDoc::Parse(const std::string& svg) {
   std::unique_ptr<SvgDoc> d(new SvgDoc());
   d->impl_ = std::make_unique<Impl>();
-  d->impl_->doc = xmlReadMemory(svg.data(), static_cast<int>(svg.size()), "picture.svg", nullptr,
-                                XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_HUGE);
+  d->impl_->doc =
+      xmlReadMemory(svg.data(), static_cast<int>(svg.size()), "picture.svg", nullptr,
+                    XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING | XML_PARSE_HUGE);
   if (d->impl_->doc == nullptr) {
     const xmlError* e = xmlGetLastError();
     ADD_FAILURE() << "not well-formed XML: " << (e && e->message ? e->message : "?");
@@ -103,8 +104,10 @@ Image DecodePng(const std::string& png) {
     const unsigned char* data = cairo_image_surface_get_data(s);
     image.rgb.resize(static_cast<size_t>(image.width) * image.height);
     for (int y = 0; y < image.height; ++y) {
-      const uint32_t* row = reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride);
-      for (int x = 0; x < image.width; ++x) image.rgb[static_cast<size_t>(y) * image.width + x] = row[x] & 0xffffff;
+      const uint32_t* row =
+          reinterpret_cast<const uint32_t*>(data + static_cast<size_t>(y) * stride);
+      for (int x = 0; x < image.width; ++x)
+        image.rgb[static_cast<size_t>(y) * image.width + x] = row[x] & 0xffffff;
     }
   }
   cairo_surface_destroy(s);
@@ -116,7 +119,8 @@ int CountColour(const Image& image, uint32_t colour, int tolerance) {
   for (uint32_t p : image.rgb) {
     bool near = true;
     for (int shift : {16, 8, 0}) {
-      near &= std::abs(static_cast<int>((p >> shift) & 0xff) - static_cast<int>((colour >> shift) & 0xff)) <= tolerance;
+      near &= std::abs(static_cast<int>((p >> shift) & 0xff) -
+                       static_cast<int>((colour >> shift) & 0xff)) <= tolerance;
     }
     n += near;
   }

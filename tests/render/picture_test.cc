@@ -6,10 +6,10 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <sstream>
-#include <tuple>
 #include <set>
+#include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "gtest/gtest.h"
@@ -33,7 +33,8 @@ const std::string kTipping = kData + "/render/tipping_tower.verified.plan.json";
 const std::string kTippingOrder = kData + "/render/tipping_tower.order.json";
 
 PalletScene Scene(const std::string& plan, const std::string& order = "") {
-  const v1::PlanPalletRequest o = order.empty() ? v1::PlanPalletRequest() : testing::ReadOrderOrDie(order);
+  const v1::PlanPalletRequest o =
+      order.empty() ? v1::PlanPalletRequest() : testing::ReadOrderOrDie(order);
   absl::StatusOr<PalletScene> s =
       PalletSceneFromProto(testing::ReadPlanOrDie(plan), order.empty() ? nullptr : &o);
   EXPECT_TRUE(s.ok()) << s.status();
@@ -56,7 +57,8 @@ std::vector<double> PointsBox(const std::string& points) {
   while (s >> pair) {
     const size_t comma = pair.find(',');
     const double x = std::stod(pair.substr(0, comma)), y = std::stod(pair.substr(comma + 1));
-    b[0] = std::min(b[0], x), b[1] = std::min(b[1], y), b[2] = std::max(b[2], x), b[3] = std::max(b[3], y);
+    b[0] = std::min(b[0], x), b[1] = std::min(b[1], y), b[2] = std::max(b[2], x),
+    b[3] = std::max(b[3], y);
   }
   return b;
 }
@@ -88,14 +90,16 @@ TEST(PalletSvg, IsXmlWithThePlansBoxesAndSkuColours) {
   EXPECT_EQ(seqs.size(), static_cast<size_t>(plan.placements_size()));
   EXPECT_EQ(seen, plan_count);
   for (const auto& [sku, colour] : legend) {
-    const auto tops = doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='" + sku + "']/s:polygon[@class='top']");
+    const auto tops = doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='" + sku +
+                                  "']/s:polygon[@class='top']");
     ASSERT_FALSE(tops.empty()) << sku;
     for (const Attrs& t : tops) EXPECT_EQ(t.at("fill"), colour) << sku;
   }
   // Front, side and layer views show every box too.
   for (const char* view : {"front", "side"}) {
-    EXPECT_EQ(doc->Select(std::string("//s:g[@data-view='") + view + "']/s:rect[@class='box']").size(),
-              static_cast<size_t>(plan.placements_size()))
+    EXPECT_EQ(
+        doc->Select(std::string("//s:g[@data-view='") + view + "']/s:rect[@class='box']").size(),
+        static_cast<size_t>(plan.placements_size()))
         << view;
   }
   EXPECT_EQ(doc->Select("//s:g[@data-view='layer']/s:rect[@class='box']").size(),
@@ -109,7 +113,8 @@ TEST(PalletSvg, IsXmlWithThePlansBoxesAndSkuColours) {
 
 TEST(PalletSvg, EachViewsExtentIsThePallets) {
   const PalletScene scene = Scene(kPlan, kOrder);
-  const double L = scene.pallet.length_mm, W = scene.pallet.width_mm, H = scene.pallet.max_load_height_mm;
+  const double L = scene.pallet.length_mm, W = scene.pallet.width_mm,
+               H = scene.pallet.max_load_height_mm;
   const std::unique_ptr<SvgDoc> doc = SvgDoc::Parse(Svg({scene}));
   ASSERT_NE(doc, nullptr);
   const double tol = 0.11;  // coordinates carry one decimal
@@ -117,7 +122,8 @@ TEST(PalletSvg, EachViewsExtentIsThePallets) {
        {std::tuple{"front", L, H}, std::tuple{"side", W, H}, std::tuple{"layer", L, W}}) {
     const auto views = doc->Select(std::string("//s:g[@data-view='") + view + "']");
     ASSERT_FALSE(views.empty()) << view;
-    const auto outlines = doc->Select(std::string("//s:g[@data-view='") + view + "']/s:rect[@class='outline']");
+    const auto outlines =
+        doc->Select(std::string("//s:g[@data-view='") + view + "']/s:rect[@class='outline']");
     ASSERT_EQ(outlines.size(), views.size()) << view;
     for (size_t i = 0; i < views.size(); ++i) {
       const double s = D(views[i], "data-px-per-mm");
@@ -126,7 +132,8 @@ TEST(PalletSvg, EachViewsExtentIsThePallets) {
     }
     // Every box of a valid plan lies inside its view's outline.
     const Attrs o = outlines[0];
-    for (const Attrs& b : doc->Select(std::string("(//s:g[@data-view='") + view + "'])[1]/s:rect[@class='box']")) {
+    for (const Attrs& b :
+         doc->Select(std::string("(//s:g[@data-view='") + view + "'])[1]/s:rect[@class='box']")) {
       EXPECT_GE(D(b, "x"), D(o, "x") - tol) << view;
       EXPECT_LE(D(b, "x") + D(b, "width"), D(o, "x") + D(o, "width") + tol) << view;
       EXPECT_GE(D(b, "y"), D(o, "y") - tol) << view;
@@ -138,13 +145,17 @@ TEST(PalletSvg, EachViewsExtentIsThePallets) {
   const auto iso = doc->Select("//s:g[@data-view='iso']");
   ASSERT_EQ(iso.size(), 1u);
   const double s = D(iso[0], "data-px-per-mm");
-  const auto env = doc->Select("//s:g[@data-view='iso']/s:polyline[contains(@class,'envelope-outline')]");
+  const auto env =
+      doc->Select("//s:g[@data-view='iso']/s:polyline[contains(@class,'envelope-outline')]");
   ASSERT_EQ(env.size(), 1u);
   const std::vector<double> b = PointsBox(env[0].at("points"));
   EXPECT_NEAR(b[2] - b[0], (L + W) / std::sqrt(2.0) * s, 2 * tol);
   EXPECT_NEAR(b[3] - b[1], (L + W + 2 * H) / std::sqrt(6.0) * s, 2 * tol);
   // The height limit is drawn in every elevation.
-  EXPECT_EQ(doc->Select("//s:g[@data-view='front' or @data-view='side']/s:line[@class='height-limit']").size(), 2u);
+  EXPECT_EQ(
+      doc->Select("//s:g[@data-view='front' or @data-view='side']/s:line[@class='height-limit']")
+          .size(),
+      2u);
 }
 
 TEST(PalletSvg, TransportLevelsAreArrowsWithNumbers) {
@@ -181,13 +192,15 @@ TEST(PalletSvg, UnstableMarksTheMovedBoxesInRed) {
   const auto first = doc->Select("//s:g[@data-view='iso']//s:g[contains(@class,'first-mover')]");
   ASSERT_EQ(first.size(), 1u);
   EXPECT_EQ(std::stoi(first[0].at("data-seq")), first_seq);
-  for (const Attrs& t : doc->Select("//s:g[@data-view='iso']//s:g[contains(@class,'moved')]/s:polygon[@class='top']")) {
+  for (const Attrs& t : doc->Select(
+           "//s:g[@data-view='iso']//s:g[contains(@class,'moved')]/s:polygon[@class='top']")) {
     EXPECT_EQ(t.at("fill"), "#d61a1a");
   }
   // Displacements: on the boxes (iso) and listed beside.
   char want[32];
-  std::snprintf(want, sizeof want, "%.1f mm",
-                plan.verification().boxes(plan.verification().first_moved_index()).displacement_mm());
+  std::snprintf(
+      want, sizeof want, "%.1f mm",
+      plan.verification().boxes(plan.verification().first_moved_index()).displacement_mm());
   const auto labels = doc->Texts("//s:text[@class='displacement']");
   EXPECT_NE(std::find(labels.begin(), labels.end(), want), labels.end()) << want;
   const auto lines = doc->Texts("//s:text[@class='moved-line']");
@@ -210,16 +223,19 @@ TEST(PalletSvg, SeqNumbersAndColourModes) {
   std::multiset<std::string> got(iso_seq.begin(), iso_seq.end()), want;
   for (const Placement& p : scene.placements) want.insert(std::to_string(p.seq));
   EXPECT_EQ(got, want);
-  EXPECT_EQ(doc->Texts("//s:g[@data-view='layer']/s:text[@class='seq']").size(), scene.placements.size());
+  EXPECT_EQ(doc->Texts("//s:g[@data-view='layer']/s:text[@class='seq']").size(),
+            scene.placements.size());
 
   RenderOptions order;
   order.colour_by = ColourBy::kLoadingOrder;
   doc = SvgDoc::Parse(Svg({scene}, order));
   ASSERT_NE(doc, nullptr);
   EXPECT_EQ(doc->Select("//s:g[@class='legend']").at(0).at("data-colour-by"), "loading order");
-  const auto first = doc->Select("//s:g[@data-view='iso']//s:g[@data-seq='1']/s:polygon[@class='top']");
-  const auto last = doc->Select("//s:g[@data-view='iso']//s:g[@data-seq='" +
-                                std::to_string(scene.placements.size()) + "']/s:polygon[@class='top']");
+  const auto first =
+      doc->Select("//s:g[@data-view='iso']//s:g[@data-seq='1']/s:polygon[@class='top']");
+  const auto last =
+      doc->Select("//s:g[@data-view='iso']//s:g[@data-seq='" +
+                  std::to_string(scene.placements.size()) + "']/s:polygon[@class='top']");
   ASSERT_FALSE(first.empty());
   ASSERT_FALSE(last.empty());
   EXPECT_EQ(first[0].at("fill"), "#440154");
@@ -230,8 +246,10 @@ TEST(PalletSvg, SeqNumbersAndColourModes) {
   doc = SvgDoc::Parse(Svg({scene}, weight));
   ASSERT_NE(doc, nullptr);
   // sku 3 weighs 0.50 kg (the lightest), sku 4 0.55 kg (the heaviest).
-  const auto light = doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='3']/s:polygon[@class='top']");
-  const auto heavy = doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='4']/s:polygon[@class='top']");
+  const auto light =
+      doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='3']/s:polygon[@class='top']");
+  const auto heavy =
+      doc->Select("//s:g[@data-view='iso']//s:g[@data-sku='4']/s:polygon[@class='top']");
   ASSERT_FALSE(light.empty());
   ASSERT_FALSE(heavy.empty());
   EXPECT_EQ(light[0].at("fill"), "#deebf7");
@@ -240,7 +258,8 @@ TEST(PalletSvg, SeqNumbersAndColourModes) {
 
 TEST(PalletSvg, SeveralPalletsGiveOnePanelEach) {
   const PalletScene a = Scene(kPlan, kOrder);
-  const PalletScene b = Scene(kData + "/plans/planner_palDay2R3.plan.json", kData + "/orders/palDay2R3.json");
+  const PalletScene b =
+      Scene(kData + "/plans/planner_palDay2R3.plan.json", kData + "/orders/palDay2R3.json");
   const std::unique_ptr<SvgDoc> doc = SvgDoc::Parse(Svg({a, b}));
   ASSERT_NE(doc, nullptr);
   const auto panels = doc->Select("//s:g[@class='pallet-panel']");
@@ -277,7 +296,8 @@ TEST(TrussSvg, EveryBinFromTheTopAndTheSideWithOverhang) {
     const std::string bin = "[@data-bin='" + std::to_string(b) + "']";
     const auto top = doc->Select("//s:g[@data-view='bin-top']" + bin);
     ASSERT_EQ(top.size(), 1u);
-    const auto outline = doc->Select("//s:g[@data-view='bin-top']" + bin + "/s:rect[@class='outline']");
+    const auto outline =
+        doc->Select("//s:g[@data-view='bin-top']" + bin + "/s:rect[@class='outline']");
     ASSERT_EQ(outline.size(), 1u);
     EXPECT_NEAR(D(outline[0], "width"), L * D(top[0], "data-px-per-mm"), 0.11);
     EXPECT_NEAR(D(outline[0], "height"), W * D(top[0], "data-px-per-mm"), 0.11);
@@ -289,18 +309,27 @@ TEST(TrussSvg, EveryBinFromTheTopAndTheSideWithOverhang) {
       const bool over = p.x_mm() < 0 || p.x_mm() + p.size_x_mm() > L;
       overhanging += over;
       const std::string part = "[@data-part='" + p.part_id() + "']";
-      EXPECT_EQ(doc->Select("//s:g[@data-view='bin-top']" + bin + "//s:rect[@class='overhang']" + part).empty(), !over)
+      EXPECT_EQ(
+          doc->Select("//s:g[@data-view='bin-top']" + bin + "//s:rect[@class='overhang']" + part)
+              .empty(),
+          !over)
           << p.part_id();
-      EXPECT_EQ(doc->Select("//s:g[@data-view='bin-top']" + bin + "//s:line[@class='inside-limit']" + part).empty(), !over)
+      EXPECT_EQ(doc->Select("//s:g[@data-view='bin-top']" + bin +
+                            "//s:line[@class='inside-limit']" + part)
+                    .empty(),
+                !over)
           << p.part_id();
     }
-    EXPECT_EQ(doc->Select("//s:g[@data-view='bin-top']" + bin + "/s:g[contains(@class,'part')]").size(),
-              static_cast<size_t>(parts));
+    EXPECT_EQ(
+        doc->Select("//s:g[@data-view='bin-top']" + bin + "/s:g[contains(@class,'part')]").size(),
+        static_cast<size_t>(parts));
   }
   EXPECT_GT(overhanging, 0);
   // The 2/3-inside line of a part lies inside the bin (the placer keeps the rule).
-  for (const Attrs& l : doc->Select("//s:g[@data-view='bin-top'][@data-bin='0']//s:line[@class='inside-limit']")) {
-    const auto o = doc->Select("//s:g[@data-view='bin-top'][@data-bin='0']/s:rect[@class='outline']").at(0);
+  for (const Attrs& l :
+       doc->Select("//s:g[@data-view='bin-top'][@data-bin='0']//s:line[@class='inside-limit']")) {
+    const auto o =
+        doc->Select("//s:g[@data-view='bin-top'][@data-bin='0']/s:rect[@class='outline']").at(0);
     EXPECT_GE(D(l, "x1"), D(o, "x") - 1.0);
     EXPECT_LE(D(l, "x1"), D(o, "x") + D(o, "width") + 1.0);
   }
@@ -317,9 +346,11 @@ TEST(Png, IsTheSvgDrawnByLibrsvgWithTheSkuColours) {
   const Attrs svg = doc->Select("/s:svg").at(0);
   EXPECT_EQ(image.width, std::stoi(svg.at("width")));
   EXPECT_EQ(image.height, std::stoi(svg.at("height")));
-  EXPECT_GT(testing::CountColour(image, 0xffffff, 0), image.width * image.height / 10);  // background
+  EXPECT_GT(testing::CountColour(image, 0xffffff, 0),
+            image.width * image.height / 10);  // background
   for (const Attrs& e : doc->Select("//s:g[@class='legend-entry']")) {
-    EXPECT_GT(testing::CountColour(image, ParseHex(e.at("data-colour"))), 200) << e.at("data-label");
+    EXPECT_GT(testing::CountColour(image, ParseHex(e.at("data-colour"))), 200)
+        << e.at("data-label");
   }
   // The UNSTABLE red is drawn as well.
   absl::StatusOr<std::string> red = RenderPallets({Scene(kTipping, kTippingOrder)}, Format::kPng);
@@ -339,7 +370,8 @@ TEST(Html, IsOneOfflineFileWithThreeJsAndTheScene) {
   const size_t at = html->find(open);
   ASSERT_NE(at, std::string::npos);
   const size_t end = html->find("</script>", at);
-  const nlohmann::json data = nlohmann::json::parse(html->substr(at + open.size(), end - at - open.size()));
+  const nlohmann::json data =
+      nlohmann::json::parse(html->substr(at + open.size(), end - at - open.size()));
   ASSERT_EQ(data["panels"].size(), 1u);
   EXPECT_EQ(data["panels"][0]["boxes"].size(), scene.placements.size());
   EXPECT_EQ(data["panels"][0]["boxes"][0]["approach"], "FRONT_RIGHT");
@@ -357,7 +389,8 @@ TEST(FromProto, NamesTheFieldItCannotDraw) {
   plan.mutable_verification()->mutable_boxes(2)->set_index(999);
   s = PalletSceneFromProto(plan);
   ASSERT_FALSE(s.ok());
-  EXPECT_NE(s.status().message().find("verification.boxes[2].index"), std::string::npos) << s.status();
+  EXPECT_NE(s.status().message().find("verification.boxes[2].index"), std::string::npos)
+      << s.status();
 
   plan = testing::ReadPlanOrDie(kPlan);
   plan.clear_pallet();
@@ -384,7 +417,8 @@ TEST(FromProto, SortsBySeqAndTakesMassesFromTheOrder) {
   const v1::PlanPalletRequest order = testing::ReadOrderOrDie(kOrder);
   absl::StatusOr<PalletScene> s = PalletSceneFromProto(foreign, &order);
   ASSERT_TRUE(s.ok()) << s.status();
-  for (size_t i = 0; i < s->placements.size(); ++i) EXPECT_EQ(s->placements[i].seq, static_cast<int>(i) + 1);
+  for (size_t i = 0; i < s->placements.size(); ++i)
+    EXPECT_EQ(s->placements[i].seq, static_cast<int>(i) + 1);
   EXPECT_EQ(s->placements[0].weight_g, s->placements[0].sku == "3" ? 500 : 550);
   EXPECT_FALSE(s->replay.has_value());
   EXPECT_EQ(s->case_types.size(), 2u);

@@ -32,15 +32,23 @@ struct DocPicture {
 
 TEST(RenderCommand, DocsPicturesAreWhatTheirCommandsMake) {
   const std::vector<DocPicture> pictures = {
-      {"palDay1R1.svg", {"tests/data/plans/planner_palDay1R1.plan.json", "--order", "tests/data/orders/palDay1R1.json"}},
+      {"palDay1R1.svg",
+       {"tests/data/plans/planner_palDay1R1.plan.json", "--order",
+        "tests/data/orders/palDay1R1.json"}},
       {"tipping_tower.svg",
-       {"tests/data/render/tipping_tower.verified.plan.json", "--order", "tests/data/render/tipping_tower.order.json"}},
-      {"saw-04.svg", {"tests/data/render/saw-04.truss-plan.json", "--order", "tests/data/truss/saw-04.json"}},
+       {"tests/data/render/tipping_tower.verified.plan.json", "--order",
+        "tests/data/render/tipping_tower.order.json"}},
+      {"saw-04.svg",
+       {"tests/data/render/saw-04.truss-plan.json", "--order", "tests/data/truss/saw-04.json"}},
+      {"palDay1R1.png",
+       {"tests/data/plans/planner_palDay1R1.plan.json", "--order",
+        "tests/data/orders/palDay1R1.json"}},
   };
   const std::string dir = palletplan::testing::MakeTempDir();
   for (const DocPicture& p : pictures) {
     std::vector<std::string> args;
-    for (const std::string& a : p.args) args.push_back(a.rfind("tests/", 0) == 0 ? std::string(PALLETPLAN_SOURCE_DIR) + "/" + a : a);
+    for (const std::string& a : p.args)
+      args.push_back(a.rfind("tests/", 0) == 0 ? std::string(PALLETPLAN_SOURCE_DIR) + "/" + a : a);
     args.insert(args.end(), {"-o", dir + "/" + p.file});
     const RunResult r = Render(args);
     ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -53,8 +61,9 @@ TEST(RenderCommand, DocsPicturesAreWhatTheirCommandsMake) {
 
 TEST(RenderCommand, SeveralPlansOnePanelEachAndHtml) {
   const std::string dir = palletplan::testing::MakeTempDir();
-  const RunResult r = Render({kData + "/plans/planner_palDay1R1.plan.json", kData + "/plans/planner_rnd05.plan.json",
-                              "-o", dir + "/two.svg", "--seq-numbers", "--colour-by", "weight", "--json"});
+  const RunResult r = Render({kData + "/plans/planner_palDay1R1.plan.json",
+                              kData + "/plans/planner_rnd05.plan.json", "-o", dir + "/two.svg",
+                              "--seq-numbers", "--colour-by", "weight", "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("\"picture_file\""), std::string::npos) << r.out;
   const auto doc = testing::SvgDoc::Parse(testing::ReadFileOrDie(dir + "/two.svg"));
@@ -72,8 +81,8 @@ TEST(RenderCommand, ATrussPlanIsDrawnBinByBin) {
   const RunResult r = Render({kData + "/render/saw-04.truss-plan.json", "-o", dir + "/t.png"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(testing::DecodePng(testing::ReadFileOrDie(dir + "/t.png")).ok());
-  const RunResult two = Render({kData + "/render/saw-04.truss-plan.json", kData + "/plans/planner_rnd05.plan.json",
-                                "-o", dir + "/t.svg"});
+  const RunResult two = Render({kData + "/render/saw-04.truss-plan.json",
+                                kData + "/plans/planner_rnd05.plan.json", "-o", dir + "/t.svg"});
   EXPECT_EQ(two.exit_code, 2);
   EXPECT_NE(two.err.find("truss plan is drawn alone"), std::string::npos) << two.err;
 }
@@ -91,7 +100,9 @@ TEST(RenderCommand, BadNamesAndPlansSayWhy) {
   std::ofstream(dir + "/bad.plan.json") << plan;
   r = Render({dir + "/bad.plan.json", "-o", dir + "/bad.svg"});
   EXPECT_EQ(r.exit_code, 3);
-  EXPECT_NE(r.err.find("placements[0].size_x_mm: must be finite and > 0, got -4"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("placements[0].size_x_mm: must be finite and > 0, got -4"),
+            std::string::npos)
+      << r.err;
   EXPECT_FALSE(std::ifstream(dir + "/bad.svg").good());
 }
 
