@@ -1,5 +1,7 @@
 // The pallet panel of the SVG: isometric view, front and side views, the
-// transport arrows, the legend and the layer top views (render.h). Every
+// transport arrows, the legend and the layer top views (render.h). One
+// file past 600 lines on purpose: the views share the panel's context and
+// its layout, and each is read with the others. Every
 // view is a <g class="view" data-view=...> carrying its scale
 // (data-px-per-mm) and an outline of the pallet's extent (class "outline"),
 // so that tools and tests can measure it; every box is a <g class="box">
