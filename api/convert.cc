@@ -47,13 +47,14 @@ constexpr EnumPair<ApproachSide, v1::ApproachSide> kApproaches[] = {
     {ApproachSide::kFrontLeft, v1::APPROACH_FRONT_LEFT}, {ApproachSide::kBackRight, v1::APPROACH_BACK_RIGHT},
     {ApproachSide::kBackLeft, v1::APPROACH_BACK_LEFT}, {ApproachSide::kFront, v1::APPROACH_FRONT}};
 
+StopReason StopReasonFromProto(int r) { return FromWire(kStopReasons, r).value_or(StopReason::kNone); }
+
+}  // namespace
+
 ApproachSide ApproachFromProto(int a) {
   return FromWire(kApproaches, a).value_or(ApproachSide::kUnknown);
 }
-StopReason StopReasonFromProto(int r) { return FromWire(kStopReasons, r).value_or(StopReason::kNone); }
 Verdict VerdictFromProto(int v) { return FromWire(kVerdicts, v).value_or(Verdict::kNotRun); }
-
-}  // namespace
 
 v1::Side ToProto(Side side) { return ToWire(kSides, side, v1::SIDE_UNSPECIFIED); }
 std::optional<Side> SideFromProto(int side) { return FromWire(kSides, side); }

@@ -37,3 +37,9 @@ add_dependencies(load_bench palletd)
 add_executable(jobs_bench jobs_bench.cc)
 target_link_libraries(jobs_bench PRIVATE palletplan::server palletplan::test_headers
   CLI11::CLI11)
+
+# Pictures: SVG / PNG / HTML render times and the page's open time in
+# headless chromium.
+add_executable(render_bench render_bench.cc)
+target_link_libraries(render_bench PRIVATE palletplan::render_proto palletplan::api
+  palletplan::headless_chromium CLI11::CLI11)
