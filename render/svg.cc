@@ -57,11 +57,15 @@ void SvgWriter::Attrs(std::initializer_list<Attr> attrs) {
   }
 }
 
-void SvgWriter::Open(std::string_view tag, std::initializer_list<Attr> attrs) {
+void SvgWriter::Tag(std::string_view tag, std::initializer_list<Attr> attrs, std::string_view end) {
   out_ += '<';
   out_.append(tag);
   Attrs(attrs);
-  out_ += ">\n";
+  out_.append(end);
+}
+
+void SvgWriter::Open(std::string_view tag, std::initializer_list<Attr> attrs) {
+  Tag(tag, attrs, ">\n");
 }
 
 void SvgWriter::Close(std::string_view tag) {
@@ -71,10 +75,7 @@ void SvgWriter::Close(std::string_view tag) {
 }
 
 void SvgWriter::Empty(std::string_view tag, std::initializer_list<Attr> attrs) {
-  out_ += '<';
-  out_.append(tag);
-  Attrs(attrs);
-  out_ += "/>\n";
+  Tag(tag, attrs, "/>\n");
 }
 
 void SvgWriter::Text(double x, double y, std::string_view text, std::initializer_list<Attr> attrs) {

@@ -40,6 +40,8 @@ class SvgWriter {
 
  private:
   void Attrs(std::initializer_list<Attr> attrs);
+  // <tag attrs, then `end` (">\n" or "/>\n").
+  void Tag(std::string_view tag, std::initializer_list<Attr> attrs, std::string_view end);
   std::string out_;
 };
 

@@ -77,6 +77,23 @@ void DrawOverhang(SvgWriter& w, const TrussScene& t, const BinGeometry& g, const
   }
 }
 
+// Opens part `p`'s <g class="part"> (closed by the caller) with its title,
+// its rect from px y0 (top) to y1 and its overhang; the first mover in red.
+void OpenPart(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, const BinGeometry& g,
+              const TrussPartScene& p, double y0, double y1) {
+  const bool first = IsFirstMover(bin, p);
+  w.Open("g", {{"class", first ? "part moved first-mover" : "part"}, {"data-part", p.part_id}});
+  w.Title(PartTitle(t, p));
+  w.Empty("rect", {{"x", Num(g.X(p.box.x))},
+                   {"y", Num(y0)},
+                   {"width", Num(p.box.size_x * g.s)},
+                   {"height", Num(y1 - y0)},
+                   {"fill", first ? kMovedRed.Hex() : TrussRoleColour(p.role, p.layer).Hex()},
+                   {"stroke", first ? "#000000" : kStroke},
+                   {"stroke-width", first ? "2" : "0.7"}});
+  DrawOverhang(w, t, g, p, y0, y1);
+}
+
 double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, const BinGeometry& g,
                   const RenderOptions& options, double oy) {
   const double L = t.bin_length_mm, W = t.bin_width_mm, s = g.s;
@@ -119,18 +136,8 @@ double DrawBinTop(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin, c
   std::stable_sort(parts.begin(), parts.end(),
                    [](auto* a, auto* b) { return a->box.max_z() < b->box.max_z(); });
   for (const TrussPartScene* p : parts) {
-    const bool first = IsFirstMover(bin, *p);
     const double y0 = Y(p->box.max_y()), y1 = Y(p->box.y);
-    w.Open("g", {{"class", first ? "part moved first-mover" : "part"}, {"data-part", p->part_id}});
-    w.Title(PartTitle(t, *p));
-    w.Empty("rect", {{"x", Num(g.X(p->box.x))},
-                     {"y", Num(y0)},
-                     {"width", Num(p->box.size_x * s)},
-                     {"height", Num(y1 - y0)},
-                     {"fill", first ? kMovedRed.Hex() : TrussRoleColour(p->role, p->layer).Hex()},
-                     {"stroke", first ? "#000000" : kStroke},
-                     {"stroke-width", first ? "2" : "0.7"}});
-    DrawOverhang(w, t, g, *p, y0, y1);
+    OpenPart(w, t, bin, g, *p, y0, y1);
     std::string text = PartName(*p);
     if (options.seq_numbers) text += " #" + std::to_string(p->seq);
     if (text.size() * 5.5 < p->box.size_x * s && y1 - y0 > 8) {
@@ -199,18 +206,7 @@ double DrawBinSide(SvgWriter& w, const TrussScene& t, const TrussBinScene& bin,
   std::stable_sort(parts.begin(), parts.end(),
                    [](auto* a, auto* b) { return a->box.y > b->box.y; });  // far (large y) first
   for (const TrussPartScene* p : parts) {
-    const bool first = IsFirstMover(bin, *p);
-    const double y0 = Y(p->box.max_z()), y1 = Y(p->box.z);
-    w.Open("g", {{"class", first ? "part moved first-mover" : "part"}, {"data-part", p->part_id}});
-    w.Title(PartTitle(t, *p));
-    w.Empty("rect", {{"x", Num(g.X(p->box.x))},
-                     {"y", Num(y0)},
-                     {"width", Num(p->box.size_x * g.s)},
-                     {"height", Num(y1 - y0)},
-                     {"fill", first ? kMovedRed.Hex() : TrussRoleColour(p->role, p->layer).Hex()},
-                     {"stroke", first ? "#000000" : kStroke},
-                     {"stroke-width", first ? "2" : "0.7"}});
-    DrawOverhang(w, t, g, *p, y0, y1);
+    OpenPart(w, t, bin, g, *p, Y(p->box.max_z()), Y(p->box.z));
     w.Close("g");
   }
   for (double x : {0.0, L}) {
