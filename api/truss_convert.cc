@@ -7,9 +7,8 @@
 #include "planner/truss/truss_options.h"
 
 namespace palletplan {
-namespace {
 
-std::optional<truss::PartSide> SideFrom(v1::TrussSide s) {
+std::optional<truss::PartSide> TrussSideFromProto(v1::TrussSide s) {
   switch (s) {
     case v1::LEFT: return truss::PartSide::kLeft;
     case v1::RIGHT: return truss::PartSide::kRight;
@@ -17,7 +16,7 @@ std::optional<truss::PartSide> SideFrom(v1::TrussSide s) {
   }
 }
 
-std::optional<truss::PartRole> RoleFrom(v1::TrussRole r) {
+std::optional<truss::PartRole> TrussRoleFromProto(v1::TrussRole r) {
   switch (r) {
     case v1::TOP_CHORD: return truss::PartRole::kTopChord;
     case v1::BOTTOM_CHORD: return truss::PartRole::kBottomChord;
@@ -27,8 +26,6 @@ std::optional<truss::PartRole> RoleFrom(v1::TrussRole r) {
   }
 }
 
-}  // namespace
-
 absl::Status CheckTrussEnumNumbers(const v1::PlanTrussRequest& request) {
   for (int i = 0; i < request.parts_size(); ++i) {
     const v1::TrussPart& p = request.parts(i);
@@ -36,11 +33,11 @@ absl::Status CheckTrussEnumNumbers(const v1::PlanTrussRequest& request) {
       return "parts[" + std::to_string(i) + "]" +
              (p.part_id().empty() ? std::string() : " (" + p.part_id() + ")");
     };
-    if (p.side() != v1::TRUSS_SIDE_UNSPECIFIED && !SideFrom(p.side())) {
+    if (p.side() != v1::TRUSS_SIDE_UNSPECIFIED && !TrussSideFromProto(p.side())) {
       return absl::InvalidArgumentError(name() + ".side: unknown value " +
                                         std::to_string(p.side()) + " (must be LEFT or RIGHT)");
     }
-    if (p.role() != v1::TRUSS_ROLE_UNSPECIFIED && !RoleFrom(p.role())) {
+    if (p.role() != v1::TRUSS_ROLE_UNSPECIFIED && !TrussRoleFromProto(p.role())) {
       return absl::InvalidArgumentError(
           name() + ".role: unknown value " + std::to_string(p.role()) +
           " (must be TOP_CHORD, BOTTOM_CHORD, WEB_MIDDLE or WEB_SIDE)");
@@ -102,8 +99,8 @@ truss::RawTrussJob FromProto(const v1::PlanTrussRequest& request) {
     r.part_id = p.part_id();
     r.truss_id = p.truss_id();
     r.label = p.label();
-    r.side = SideFrom(p.side());
-    r.role = RoleFrom(p.role());
+    r.side = TrussSideFromProto(p.side());
+    r.role = TrussRoleFromProto(p.role());
     r.length_mm = p.length_mm();
     r.width_mm = p.width_mm();
     r.thickness_mm = p.thickness_mm();

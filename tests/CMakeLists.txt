@@ -15,6 +15,6 @@ function(palletplan_test name)
   gtest_discover_tests(${name} ${ARG_DISCOVER})
 endfunction()
 
-foreach(dir planner physics app jobs api server clients bench scripts)
+foreach(dir planner physics app jobs api server render clients bench scripts)
   add_subdirectory(${dir})
 endforeach()

@@ -10,6 +10,7 @@
 
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "api/plan_files.h"
@@ -22,6 +23,7 @@ constexpr double kDefaultDeadlineS = 300;
 struct VerifyArgs : FileArgs {
   std::string order_path;
   PlanFlags flags;
+  RenderFlags render;  // --render OUT
 };
 
 constexpr FileCommandText kText = {
@@ -51,12 +53,13 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
   const v1::VerifyPlanResponse& response = called.response;
   const double call_s = called.seconds;
 
-  if (!args.output.empty()) {
-    // The plan as given, with this report as its verification.
-    v1::Plan verified = request.plan();
-    *verified.mutable_verification() = response.verification();
-    if (const int rc = WriteOutputFile(global, args.output, verified); rc != kOk) return rc;
-  }
+  // The plan as given, with this report as its verification.
+  v1::Plan verified = request.plan();
+  *verified.mutable_verification() = response.verification();
+  if (const int rc = WriteOutputFile(global, args.output, verified); rc != kOk) return rc;
+  if (const int rc = WritePlanPicture(global, args.render, {verified}, &request.order());
+      rc != kOk)
+    return rc;
   ExitCode code = ExitCodeForVerification(response.verification());
   if (response.violations_size() > 0) code = kNotStable;
   if (global.json) {
@@ -64,11 +67,13 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
     out["violations"] = nlohmann::json(std::vector<std::string>(response.violations().begin(),
                                                                response.violations().end()));
     out["plan_file"] = args.input;
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintVerificationSummary(std::cout, response.verification(), request.plan(), call_s);
     for (const std::string& v : response.violations()) std::cout << "violates order: " << v << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -80,6 +85,8 @@ Command RegisterVerifyCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--order", args->order_path, "the order the plan was made for (masses, limits)")
       ->required();
   args->flags.AddReplayTo(sub);
+  args->render.AddPathTo(sub, "--render",
+                         "also draw the plan with this replay: OUT.svg, OUT.png or OUT.html");
   return Bind(sub, global, args, RunVerify);
 }
 
