@@ -34,9 +34,10 @@ Plan PlanAndSequence(const Order& order, const PipelineOptions& options, BeamSea
 }
 
 std::string AttemptText(const PlanAttempt& a) {
-  std::string s = absl::StrFormat("com_margin %g, min_base_support %g: %d boxes, %s",
-                                  a.com_margin_fraction, a.min_base_support_fraction, a.boxes,
-                                  physics::VerdictName(a.verdict));
+  std::string s = absl::StrFormat("com_margin %g, min_base_support %g", a.com_margin_fraction,
+                                  a.min_base_support_fraction);
+  if (a.max_block_layers > 0) absl::StrAppend(&s, ", max_block_layers ", a.max_block_layers);
+  absl::StrAppend(&s, ": ", a.boxes, " boxes, ", physics::VerdictName(a.verdict));
   if (!a.reason.empty()) absl::StrAppend(&s, " (", a.reason, ")");
   return s;
 }
@@ -63,6 +64,7 @@ absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOpt
     PlanAttempt a;
     a.com_margin_fraction = beam.com_margin_fraction;
     a.min_base_support_fraction = beam.min_base_support_fraction;
+    a.max_block_layers = beam.max_block_layers;
     a.verdict = report->verdict;
     a.boxes = static_cast<int>(plan.placements.size());
     if (report->verdict == physics::Verdict::kUnstable) a.reason = report->reason;
@@ -82,8 +84,12 @@ absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOpt
     beam.com_margin_fraction = std::max(r.com_margin_fraction, last.com_margin_fraction);
     beam.min_base_support_fraction =
         std::max(r.min_base_support_fraction, last.min_base_support_fraction);
+    if (r.max_block_layers > 0 &&
+        (last.max_block_layers == 0 || r.max_block_layers < last.max_block_layers))
+      beam.max_block_layers = r.max_block_layers;
     if (beam.com_margin_fraction == last.com_margin_fraction &&
-        beam.min_base_support_fraction == last.min_base_support_fraction)
+        beam.min_base_support_fraction == last.min_base_support_fraction &&
+        beam.max_block_layers == last.max_block_layers)
       continue;  // no stricter than the last attempt
     last = beam;
     Plan plan = PlanAndSequence(order, options, beam, stop, progress);

@@ -19,17 +19,23 @@
 
 namespace palletplan {
 
-// One step of the safety net: the statics parameters of a re-plan. Each is a
-// floor: the re-plan uses max(this, the value in PipelineOptions::beam).
+// One step of the safety net: the statics parameters of a re-plan. The two
+// fractions are floors: the re-plan uses max(this, the value in
+// PipelineOptions::beam). max_block_layers is a ceiling on LOOKAHEAD's blocks
+// (0 = keep the last attempt's): a tall column of thin cases passes the
+// statics of each case but shakes apart in the replay, and fewer layers per
+// block breaks it up.
 struct StaticsRetry {
   double com_margin_fraction = 0;        // BeamSearchParams::com_margin_fraction
   double min_base_support_fraction = 0;  // BeamSearchParams::min_base_support_fraction
+  int max_block_layers = 0;              // BeamSearchParams::max_block_layers
 };
 
 // What one plan + replay of PlanAndVerify gave.
 struct PlanAttempt {
   double com_margin_fraction = 0;        // the parameters it was planned with
   double min_base_support_fraction = 0;
+  int max_block_layers = 0;
   physics::Verdict verdict = physics::Verdict::kNotRun;
   int boxes = 0;                         // placements
   std::string reason;                    // the replay's reason when UNSTABLE
@@ -50,7 +56,7 @@ struct PipelineOptions {
   // are skipped. When none is STABLE (or a stop ends the retries) the first
   // plan is returned with its UNSTABLE report. Empty = off. Costs one plan +
   // replay per attempt; the stop token bounds the whole.
-  std::vector<StaticsRetry> unstable_retries = {{0.15, 0.0}, {0.15, 0.75}};
+  std::vector<StaticsRetry> unstable_retries = {{0.15, 0.0, 4}, {0.15, 0.75, 1}};
   ReplayFn replay_fn;  // empty = physics::Replay
   // The loading sequence is computed for this robot model (Pienkosz 2024).
   RobotModel robot = RobotModel::kOneSided;

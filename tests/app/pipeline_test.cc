@@ -110,6 +110,34 @@ TEST(PipelineSafetyNetTest, UnstablePlanIsReplannedWithStricterStatics) {
   EXPECT_TRUE(CheckPlan(order, r->plan).empty());
 }
 
+TEST(PipelineSafetyNetTest, TheDefaultRetriesAlsoCapTheLayersOfABlock) {
+  const Order order = SmallOrder();
+  ScriptedReplay replay{{Verdict::kUnstable}};
+  PipelineOptions o = Options();
+  o.unstable_retries = PipelineOptions{}.unstable_retries;
+  o.replay_fn = replay.Fn();
+  auto r = PlanAndVerify(order, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->attempts.size(), 3u);
+  EXPECT_EQ(r->attempts[0].max_block_layers, 0);
+  EXPECT_EQ(r->attempts[1].max_block_layers, 4);
+  EXPECT_EQ(r->attempts[2].max_block_layers, 1);
+  EXPECT_NE(r->retry_note.find("max_block_layers 4"), std::string::npos) << r->retry_note;
+}
+
+TEST(PipelineSafetyNetTest, ARetryThatOnlyCapsBlockLayersIsStricter) {
+  const Order order = SmallOrder();
+  ScriptedReplay replay{{Verdict::kUnstable}};
+  PipelineOptions o = Options();
+  o.unstable_retries = {{0.0, 0.0, 2}, {0.0, 0.0, 3}};  // the second is looser: skipped
+  o.replay_fn = replay.Fn();
+  auto r = PlanAndVerify(order, o);
+  ASSERT_TRUE(r.ok()) << r.status();
+  ASSERT_EQ(r->attempts.size(), 2u);
+  EXPECT_EQ(r->attempts[1].max_block_layers, 2);
+  EXPECT_EQ(r->attempts[1].com_margin_fraction, o.beam.com_margin_fraction);
+}
+
 TEST(PipelineSafetyNetTest, NoStablePlanReturnsTheFirstAsUnstable) {
   const Order order = SmallOrder();
   ScriptedReplay replay{{Verdict::kUnstable}};
