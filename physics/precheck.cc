@@ -1,0 +1,165 @@
+#include "physics/precheck.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <numeric>
+#include <string>
+#include <utility>
+
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+
+namespace palletplan::physics::internal {
+namespace {
+
+constexpr int64_t kMinBodySizeMm = 5;      // below this Bullet's contacts fail
+constexpr int64_t kMaxStaticSizeMm = 1000000;
+constexpr double kMinMassKg = 1e-3;
+constexpr double kMaxMassKg = 1e5;
+constexpr int kMaxProblemsListed = 12;
+
+absl::Status Reject(std::vector<std::string> problems) {
+  const size_t total = problems.size();
+  if (total > kMaxProblemsListed) {
+    problems.resize(kMaxProblemsListed);
+    problems.push_back(absl::StrFormat("and %d more", total - kMaxProblemsListed));
+  }
+  return absl::InvalidArgumentError("replay pre-check: " + absl::StrJoin(problems, "; "));
+}
+
+bool Supports(const Box& under, const Box& box, int64_t gap_mm) {
+  const int64_t dz = box.z - under.max_z();
+  return dz >= 0 && dz <= gap_mm && FootprintOverlap(under, box) > 0;
+}
+
+bool InsideBox(const Box& outer, const Box& b) {
+  return b.x >= outer.x && b.y >= outer.y && b.z >= outer.z && b.max_x() <= outer.max_x() &&
+         b.max_y() <= outer.max_y() && b.max_z() <= outer.max_z();
+}
+
+std::string BoxText(const Box& b) {
+  return absl::StrFormat("[%d,%d,%d]+[%d,%d,%d] mm", b.x, b.y, b.z, b.size_x, b.size_y,
+                         b.size_z);
+}
+
+}  // namespace
+
+absl::Status PreCheck(const Input& in, const ReplayParams& p,
+                      std::vector<std::vector<int>>* supporters) {
+  const Scene& scene = in.scene;
+  const int n = static_cast<int>(scene.bodies.size());
+  std::vector<std::string> problems;
+  auto coord_ok = [](const Box& b) {
+    return std::abs(b.x) <= kMaxCoordinateMm && std::abs(b.y) <= kMaxCoordinateMm &&
+           std::abs(b.z) <= kMaxCoordinateMm;
+  };
+  for (size_t s = 0; s < scene.statics.size(); ++s) {
+    const Box& b = scene.statics[s];
+    for (int64_t e : {b.size_x, b.size_y, b.size_z}) {
+      if (e <= 0 || e > kMaxStaticSizeMm) {
+        problems.push_back(absl::StrFormat("static %d: size %s out of (0, %d] mm", s,
+                                           BoxText(b), kMaxStaticSizeMm));
+        break;
+      }
+    }
+    if (!coord_ok(b)) problems.push_back(absl::StrFormat("static %d: absurd position", s));
+  }
+  if (scene.statics.empty()) problems.push_back("scene has no static body (deck)");
+  std::vector<bool> sane(n, true);
+  for (int i = 0; i < n; ++i) {
+    const SceneBody& b = scene.bodies[i];
+    for (int64_t e : {b.box.size_x, b.box.size_y, b.box.size_z}) {
+      if (e < kMinBodySizeMm || e > kMaxBodySizeMm) {
+        problems.push_back(absl::StrFormat("%s: size %d x %d x %d mm, each side must be in [%d, %d]",
+                                           in.Name(i), b.box.size_x, b.box.size_y, b.box.size_z,
+                                           kMinBodySizeMm, kMaxBodySizeMm));
+        sane[i] = false;
+        break;
+      }
+    }
+    if (!coord_ok(b.box)) {
+      problems.push_back(absl::StrFormat("%s: absurd position %s", in.Name(i), BoxText(b.box)));
+      sane[i] = false;
+    }
+    if (!std::isfinite(b.mass_kg) || b.mass_kg < kMinMassKg || b.mass_kg > kMaxMassKg) {
+      problems.push_back(absl::StrFormat("%s: mass %g kg, must be finite and in [%g, %g]",
+                                         in.Name(i), b.mass_kg, kMinMassKg, kMaxMassKg));
+      sane[i] = false;
+    }
+  }
+  if (!problems.empty()) return Reject(std::move(problems));
+
+  const Box& env = scene.envelope;
+  if (env.size_x > 0 && env.size_y > 0 && env.size_z > 0) {
+    for (int i = 0; i < n; ++i) {
+      if (!InsideBox(env, scene.bodies[i].box)) {
+        problems.push_back(absl::StrFormat("%s: %s outside the envelope %s", in.Name(i),
+                                           BoxText(scene.bodies[i].box), BoxText(env)));
+      }
+    }
+  }
+  // Overlaps: sweep along x.
+  std::vector<int> by_x(n);
+  std::iota(by_x.begin(), by_x.end(), 0);
+  std::stable_sort(by_x.begin(), by_x.end(), [&](int a, int b) {
+    return scene.bodies[a].box.x < scene.bodies[b].box.x;
+  });
+  std::vector<std::pair<int, int>> overlaps;
+  for (int a = 0; a < n; ++a) {
+    const Box& ba = scene.bodies[by_x[a]].box;
+    for (int b = a + 1; b < n && scene.bodies[by_x[b]].box.x < ba.max_x(); ++b) {
+      if (Interpenetrate(ba, scene.bodies[by_x[b]].box)) {
+        overlaps.emplace_back(std::min(by_x[a], by_x[b]), std::max(by_x[a], by_x[b]));
+      }
+    }
+  }
+  std::sort(overlaps.begin(), overlaps.end());
+  for (const auto& [i, j] : overlaps) {
+    const Box& a = scene.bodies[i].box;
+    const Box& b = scene.bodies[j].box;
+    problems.push_back(absl::StrFormat(
+        "%s and %s overlap by %d x %d x %d mm", in.Name(i), in.Name(j),
+        OverlapLength(a.x, a.max_x(), b.x, b.max_x()), OverlapLength(a.y, a.max_y(), b.y, b.max_y()),
+        OverlapLength(a.z, a.max_z(), b.z, b.max_z())));
+  }
+  for (int i = 0; i < n; ++i) {
+    for (size_t s = 0; s < scene.statics.size(); ++s) {
+      if (Interpenetrate(scene.bodies[i].box, scene.statics[s])) {
+        problems.push_back(absl::StrFormat("%s overlaps static %d (deck/wall) %s", in.Name(i), s,
+                                           BoxText(scene.statics[s])));
+      }
+    }
+  }
+  // Floating: nothing under the base at the box's turn in the loading order.
+  const int64_t gap = static_cast<int64_t>(std::floor(p.support_gap_mm));
+  supporters->assign(n, {});
+  for (int i = 0; i < n; ++i) {
+    const Box& box = scene.bodies[i].box;
+    bool on_static = false;
+    for (const Box& s : scene.statics) on_static = on_static || Supports(s, box, gap);
+    std::vector<int> later;
+    for (int j = 0; j < n; ++j) {
+      if (j == i || !Supports(scene.bodies[j].box, box, gap)) continue;
+      if (j < i) {
+        (*supporters)[i].push_back(j);
+      } else {
+        later.push_back(j);
+      }
+    }
+    if (on_static || !(*supporters)[i].empty()) continue;
+    if (later.empty()) {
+      problems.push_back(absl::StrFormat("%s at %s is floating: nothing under its base",
+                                         in.Name(i), BoxText(box)));
+    } else {
+      std::vector<std::string> names;
+      for (int j : later) names.push_back(in.Name(j));
+      problems.push_back(absl::StrFormat(
+          "%s is floating at its turn in the loading order: what carries it (%s) comes later",
+          in.Name(i), absl::StrJoin(names, ", ")));
+    }
+  }
+  if (!problems.empty()) return Reject(std::move(problems));
+  return absl::OkStatus();
+}
+
+}  // namespace palletplan::physics::internal

@@ -1,0 +1,21 @@
+// Internal to physics/: the pre-checks of a scene, before a single step.
+#pragma once
+
+#include <vector>
+
+#include "absl/status/status.h"
+#include "physics/replay.h"
+#include "physics/simulation.h"
+
+namespace palletplan::physics::internal {
+
+inline constexpr int64_t kMaxBodySizeMm = 100000;  // 100 m
+inline constexpr int64_t kMaxCoordinateMm = 1000000;  // 1 km from the origin
+
+// Checks the scene's bodies and statics (ReplayScene's pre-checks). On
+// success fills supporters[i]: the bodies before i (loading order) that carry
+// i by the planned geometry.
+absl::Status PreCheck(const Input& in, const ReplayParams& p,
+                      std::vector<std::vector<int>>* supporters);
+
+}  // namespace palletplan::physics::internal
