@@ -117,11 +117,11 @@ bool ReadPlan(const std::string& plan_path, const std::string& order_path, Plan*
   return true;
 }
 
-// CPU time of this thread: on a shared machine this, not wall time, shows
-// what the replay costs.
-double ThreadCpuSeconds() {
+// CPU time of this process (every thread): on a shared machine this, not
+// wall time, shows what the replay costs.
+double CpuSeconds() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -132,9 +132,9 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   std::vector<double> walls, cpus;
   physics::StabilityReport last;
   for (int r = 0; r < reps; ++r) {
-    const double cpu0 = ThreadCpuSeconds();
+    const double cpu0 = CpuSeconds();
     auto report = physics::Replay(plan, params);
-    cpus.push_back(ThreadCpuSeconds() - cpu0);
+    cpus.push_back(CpuSeconds() - cpu0);
     if (!report.ok()) {
       std::printf("%-28s rejected: %s\n", name.c_str(), std::string(report.status().message()).c_str());
       return false;
@@ -153,8 +153,21 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   std::printf("\n");
   std::fflush(stdout);
   if (last.verdict == physics::Verdict::kUnstable) std::printf("    reason: %s\n", last.reason.c_str());
-  for (const auto& t : last.transport)
-    std::printf("    transport %s: %s\n", t.direction.c_str(), t.reason.c_str());
+  // Where the time went (the last repetition).
+  auto phase = [](const char* name, const physics::PhaseTime& t) {
+    std::printf("  %s sim %.2f s (%d steps) cpu %.3f s wall %.3f s", name, t.simulated_s, t.steps,
+                t.cpu_s, t.wall_s);
+  };
+  std::printf("    phases:");
+  phase("build", last.build_time);
+  phase("| final settle", last.final_settle_time);
+  if (!last.transport.empty()) phase("| transport", last.transport_time);
+  std::printf("\n");
+  for (const auto& t : last.transport) {
+    std::printf("    transport %s: held %.2f g, sim %.2f s (settle %.2f s) cpu %.3f s wall %.3f s: %s\n",
+                t.direction.c_str(), t.held_g, t.time.simulated_s, t.settle_time.simulated_s,
+                t.time.cpu_s, t.time.wall_s, t.reason.c_str());
+  }
   return true;
 }
 

@@ -86,10 +86,12 @@ DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayPa
                                 const Simulation::Snapshot& settled, int dx, int dy,
                                 TransportResult* result) {
   result->held_g = 0;
+  const PhaseTimer settle_timer(sim.steps());
   sim.Restore(settled);
   sim.SetGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
   SettleOutcome o = sim.Settle(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt),
                                /*end_on_move=*/true);
+  result->settle_time = settle_timer.Stop(sim.steps(), dt);
   if (o.stopped) {
     result->reason = "stopped while settling before the ramp";
     return DirectionEnd::kStopped;
@@ -203,6 +205,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
   const int min_box = StepsFor(p.settle_min_per_box_s, dt);
   const int max_box = StepsFor(p.settle_per_box_s, dt);
   std::vector<char> keep(n, 0);
+  const PhaseTimer build_timer(sim.steps());
   for (int k = 0; k < n && !stopped && !blown_up; ++k) {
     if (p.freeze_settled) {
       std::fill(keep.begin(), keep.end(), 0);
@@ -217,7 +220,9 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
     if (report.first_moved_index >= 0) break;
   }
   report.build_steps = sim.steps();
+  report.build_time = build_timer.Stop(sim.steps(), dt);
   // Final settle of what was built, everything dynamic.
+  const PhaseTimer final_timer(sim.steps());
   if (!stopped && !blown_up && !(p.stop_at_first_move && report.first_moved_index >= 0)) {
     for (int i = 0; i < n; ++i) sim.SetFrozen(i, false);
     const SettleOutcome o =
@@ -226,6 +231,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
                    p.final_rest_steps, p.jitter_is_rest);
     note_mover(o, "in the final settle");
   }
+  report.final_settle_time = final_timer.Stop(sim.steps(), dt);
 
   report.steps = sim.steps();
   report.simulated_s = sim.steps() * dt;
@@ -255,6 +261,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
       const char* name;
       int dx, dy;
     } kDirections[] = {{"+x", 1, 0}, {"-x", -1, 0}, {"+y", 0, 1}, {"-y", 0, -1}};
+    const PhaseTimer transport_timer(sim.steps());
     const Simulation::Snapshot settled = sim.Save();
     std::string blown_up_in, stopped_in;
     for (const auto& d : kDirections) {
@@ -268,9 +275,10 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
         t.reason = absl::StrFormat("not run: the replay was stopped (%s) in direction %s",
                                    StopReasonName(report.stopped), stopped_in);
       } else {
-        const int first_step = sim.steps();
+        const PhaseTimer direction_timer(sim.steps());
         const DirectionEnd end = TransportDirection(sim, in, p, dt, settled, d.dx, d.dy, &t);
-        report.transport_simulated_s += (sim.steps() - first_step) * dt;
+        t.time = direction_timer.Stop(sim.steps(), dt);
+        report.transport_simulated_s += t.time.simulated_s;
         if (end == DirectionEnd::kBlownUp) blown_up_in = d.name;
         if (end == DirectionEnd::kStopped) {
           // The build's verdict stands; what the test measured is kept.
@@ -281,6 +289,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
       }
       report.transport.push_back(std::move(t));
     }
+    report.transport_time = transport_timer.Stop(sim.steps(), dt);
   }
   report.wall_s = wall();
   return report;

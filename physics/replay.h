@@ -139,12 +139,24 @@ struct BoxMotion {
   bool fell = false;        // ended lower than its planned base by > half its height
 };
 
+// Where a part of the replay spent its time. simulated_s and steps are part
+// of the determinism contract; wall_s and cpu_s (CPU time of the thread that
+// ran it) are measurements.
+struct PhaseTime {
+  double simulated_s = 0;
+  int steps = 0;
+  double wall_s = 0;
+  double cpu_s = 0;
+};
+
 struct TransportResult {
   std::string direction;    // "+x", "-x", "+y", "-y"
   double held_g = 0;        // largest acceleration (in g) the load held
   // What ended the ramp: the first box that moved at the next level, or that
   // the maximum was held.
   std::string reason;
+  PhaseTime time;           // the whole direction
+  PhaseTime settle_time;    // of which the settle before the ramp
 };
 
 struct StabilityReport {
@@ -161,6 +173,9 @@ struct StabilityReport {
   int solver_iterations = 0;  // solver iterations used (see heavy_load_ratio)
   double transport_simulated_s = 0;  // all directions together
   double wall_s = 0;       // whole call, transport included
+  // Where the time went: the build (box after box), the final settle, and the
+  // transport test (every direction; each one's own: TransportResult::time).
+  PhaseTime build_time, final_settle_time, transport_time;
   std::vector<BoxMotion> boxes;
   // Empty when the test was off. Run only on a STABLE build, in the world it
   // was built in: before each direction the world is put back in its state

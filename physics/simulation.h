@@ -3,6 +3,8 @@
 // loop every phase of the replay runs.
 #pragma once
 
+#include <chrono>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,35 @@ struct Input {
   std::string Name(int i) const {
     return absl::StrFormat("box %d '%s'", report_index[i], scene.bodies[i].id);
   }
+};
+
+// CPU time of the calling thread, seconds.
+inline double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
+
+// Measures a phase from construction to Stop(): its simulation steps (of a
+// step counter the caller passes both times), wall time and this thread's CPU
+// time. Not thread-safe; one per phase.
+class PhaseTimer {
+ public:
+  PhaseTimer(int steps_now)
+      : steps0_(steps_now), wall0_(std::chrono::steady_clock::now()), cpu0_(ThreadCpuSeconds()) {}
+  PhaseTime Stop(int steps_now, double dt) const {
+    PhaseTime t;
+    t.steps = steps_now - steps0_;
+    t.simulated_s = t.steps * dt;
+    t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
+    t.cpu_s = ThreadCpuSeconds() - cpu0_;
+    return t;
+  }
+
+ private:
+  int steps0_;
+  std::chrono::steady_clock::time_point wall0_;
+  double cpu0_;
 };
 
 inline int StepsFor(double seconds, double dt) {
