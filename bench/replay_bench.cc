@@ -157,6 +157,7 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   auto phase = [](const char* name, const physics::PhaseTime& t) {
     std::printf("  %s sim %.2f s (%d steps) cpu %.3f s wall %.3f s", name, t.simulated_s, t.steps,
                 t.cpu_s, t.wall_s);
+    if (t.steps > 0) std::printf(" bodies/step %.0f", static_cast<double>(t.body_steps) / t.steps);
   };
   std::printf("    phases:");
   phase("build", last.build_time);
@@ -164,9 +165,19 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   if (!last.transport.empty()) phase("| transport", last.transport_time);
   std::printf("\n");
   for (const auto& t : last.transport) {
-    std::printf("    transport %s: held %.2f g, sim %.2f s (settle %.2f s) cpu %.3f s wall %.3f s: %s\n",
-                t.direction.c_str(), t.held_g, t.time.simulated_s, t.settle_time.simulated_s,
+    std::printf("    transport %s: held %.2f g (statics %.2f g, %s), %d levels, sim %.2f s (settle %.2f s) bodies/step %.0f cpu %.3f s wall %.3f s: %s\n",
+                t.direction.c_str(), t.held_g, t.predicted_g, t.predicted_by.c_str(),
+                t.levels_simulated, t.time.simulated_s, t.settle_time.simulated_s,
+                t.time.steps > 0 ? static_cast<double>(t.time.body_steps) / t.time.steps : 0.0,
                 t.time.cpu_s, t.time.wall_s, t.reason.c_str());
+    const physics::EumosVerdict& e = t.eumos;
+    if (e.run) {
+      std::printf("    eumos %s at %.2f g: %s, elastic %.1f mm (limit %.0f), permanent %.1f mm (limit %.0f), sim %.2f s bodies/step %.0f cpu %.3f s%s%s\n",
+                  t.direction.c_str(), e.level_g, e.passed ? "PASS" : "FAIL", e.elastic_mm,
+                  e.elastic_limit_mm, e.permanent_mm, e.permanent_limit_mm, e.time.simulated_s,
+                  e.time.steps > 0 ? static_cast<double>(e.time.body_steps) / e.time.steps : 0.0,
+                  e.time.cpu_s, e.reason.empty() ? "" : ": ", e.reason.c_str());
+    }
   }
   return true;
 }
@@ -194,6 +205,34 @@ int main(int argc, char** argv) {
       params.heavy_load_solver_iterations = params.solver_iterations;
     } else if (a == "--heavy-ratio" && i + 1 < argc) {
       params.heavy_load_ratio = std::atof(argv[++i]);
+    } else if (a == "--heavy-iterations" && i + 1 < argc) {
+      params.heavy_load_solver_iterations = std::atoi(argv[++i]);
+    } else if (a == "--heavy-step" && i + 1 < argc) {
+      params.heavy_load_time_step_s = std::atof(argv[++i]);
+    } else if (a == "--search" && i + 1 < argc) {
+      const std::string v = argv[++i];
+      params.transport_search = v == "ramp" ? physics::ReplayParams::TransportSearch::kRamp
+                                            : physics::ReplayParams::TransportSearch::kPredicted;
+    } else if (a == "--hold" && i + 1 < argc) {
+      params.transport_hold_s = std::atof(argv[++i]);
+    } else if (a == "--min-hold" && i + 1 < argc) {
+      params.transport_min_hold_s = std::atof(argv[++i]);
+    } else if (a == "--ramp" && i + 1 < argc) {
+      params.transport_ramp_s = std::atof(argv[++i]);
+    } else if (a == "--threads" && i + 1 < argc) {
+      params.transport_threads = std::atoi(argv[++i]);
+    } else if (a == "--sleep" && i + 1 < argc) {
+      params.transport_sleep_windows = std::atoi(argv[++i]);
+    } else if (a == "--final-sleep" && i + 1 < argc) {
+      params.final_settle_sleep_windows = std::atoi(argv[++i]);
+    } else if (a == "--pre-settle" && i + 1 < argc) {
+      params.transport_settle_s = std::atof(argv[++i]);
+    } else if (a == "--level" && i + 1 < argc) {
+      params.transport_level_g = std::atof(argv[++i]);
+    } else if (a == "--en12195") {
+      params.transport_preset = physics::ReplayParams::TransportPreset::kEn12195;
+    } else if (a == "--transport-jitter") {
+      params.transport_jitter_is_rest = true;
     } else if (a == "--full") {
       params.freeze_settled = false;
     } else if (a == "--speeds-only") {

@@ -162,4 +162,25 @@ absl::Status PreCheck(const Input& in, const ReplayParams& p,
   return absl::OkStatus();
 }
 
+void PlanScene(const Plan& plan, Scene* scene, std::vector<int>* order) {
+  constexpr int64_t kDeckThicknessMm = 100;
+  const Pallet& pallet = plan.pallet;
+  order->resize(plan.placements.size());
+  std::iota(order->begin(), order->end(), 0);
+  std::stable_sort(order->begin(), order->end(), [&](int a, int b) {
+    return plan.placements[a].seq < plan.placements[b].seq;
+  });
+  scene->statics.assign(1, Box{0, 0, -kDeckThicknessMm, pallet.length_mm, pallet.width_mm,
+                               kDeckThicknessMm});
+  const int64_t height = pallet.max_load_height_mm > 0 ? pallet.max_load_height_mm
+                                                        : kMaxCoordinateMm;
+  scene->envelope = Box{0, 0, 0, pallet.length_mm, pallet.width_mm, height};
+  scene->bodies.clear();
+  scene->bodies.reserve(order->size());
+  for (int i : *order) {
+    const Placement& pl = plan.placements[i];
+    scene->bodies.push_back(SceneBody{pl.sku, pl.box, pl.weight_g / 1000.0});
+  }
+}
+
 }  // namespace palletplan::physics::internal

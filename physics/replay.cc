@@ -19,6 +19,8 @@
 #include "absl/strings/str_join.h"
 #include "physics/precheck.h"
 #include "physics/simulation.h"
+#include "physics/statics.h"
+#include "physics/transport.h"
 #include "physics/world.h"
 #include "planner/status.h"
 
@@ -28,7 +30,8 @@ namespace {
 
 using namespace internal;  // NOLINT: this file is the replay's own
 
-constexpr int64_t kDeckThicknessMm = 100;
+// Boxes this close to one another (planned, mm) wake one another (sleeping).
+constexpr double kNeighbourGapMm = 3.0;
 
 // ---------------------------------------------------------------------------
 // The run.
@@ -62,73 +65,6 @@ void SupportClosure(int i, const std::vector<std::vector<int>>& supporters, int 
     }
     level.swap(next);
   }
-}
-
-// `from`: what the motion is measured from.
-std::string MoverText(const Simulation& sim, const Input& in, int i, const ReplayParams& p,
-                      const char* from = "its planned pose") {
-  return absl::StrFormat("%s moved %.1f mm / %.2f deg from %s (limits %g mm / %g deg)",
-                         in.Name(i), sim.max_disp_mm(i), sim.max_rot_deg(i), from,
-                         p.max_displacement_mm, p.max_rotation_deg);
-}
-
-// The transport test in one direction (dx, dy), in the world the load was
-// built in, from its state after the final settle (`settled`: poses and
-// contact caches; after an earlier direction every box is put back there).
-// The load settles under plain gravity, then the horizontal level is raised
-// step by step. Why not a fresh world with every box added at once: its
-// contacts start cold, and light cases under heavy loads slip before the
-// first level. Why the caches are restored with the poses: their friction
-// anchors would pull a box back to where an earlier ramp had pushed it.
-// A blow-up leaves the world unusable for the directions after it.
-enum class DirectionEnd { kDone, kBlownUp, kStopped };
-DirectionEnd TransportDirection(Simulation& sim, const Input& in, const ReplayParams& p, double dt,
-                                const Simulation::Snapshot& settled, int dx, int dy,
-                                TransportResult* result) {
-  result->held_g = 0;
-  const PhaseTimer settle_timer(sim.steps());
-  sim.Restore(settled);
-  sim.SetGravity(btVector3(0, 0, static_cast<btScalar>(-kGravity)));
-  SettleOutcome o = sim.Settle(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt),
-                               /*end_on_move=*/true);
-  result->settle_time = settle_timer.Stop(sim.steps(), dt);
-  if (o.stopped) {
-    result->reason = "stopped while settling before the ramp";
-    return DirectionEnd::kStopped;
-  }
-  if (o.blown_up || o.first_mover >= 0) {
-    result->reason = o.blown_up ? o.blowup_reason
-                                : "while settling before the ramp: " +
-                                      MoverText(sim, in, o.first_mover, p, "its settled pose");
-    return o.blown_up ? DirectionEnd::kBlownUp : DirectionEnd::kDone;
-  }
-  sim.ResetReference();
-  const int levels = static_cast<int>(std::floor(p.transport_max_g / p.transport_step_g + 1e-9));
-  std::vector<double> ramp;
-  for (int k = 1; k <= levels; ++k) ramp.push_back(k * p.transport_step_g);
-  if (ramp.empty() || ramp.back() < p.transport_max_g - 1e-9) ramp.push_back(p.transport_max_g);
-  result->reason = absl::StrFormat("held the maximum, %g g", p.transport_max_g);
-  for (double level : ramp) {
-    if (p.on_transport_level) p.on_transport_level(result->direction, level);
-    sim.SetGravity(btVector3(static_cast<btScalar>(dx * level * kGravity),
-                             static_cast<btScalar>(dy * level * kGravity),
-                             static_cast<btScalar>(-kGravity)));
-    o = sim.Settle(StepsFor(p.transport_min_hold_s, dt), StepsFor(p.transport_hold_s, dt),
-                   /*end_on_move=*/true);
-    if (o.stopped) {
-      result->reason = absl::StrFormat("stopped at %g g, before the level was held", level);
-      return DirectionEnd::kStopped;
-    }
-    if (o.blown_up || o.first_mover >= 0) {
-      result->reason = absl::StrFormat(
-          "at %g g: %s", level,
-          o.blown_up ? o.blowup_reason
-                     : MoverText(sim, in, o.first_mover, p, "its pose when the ramp began"));
-      break;
-    }
-    result->held_g = level;
-  }
-  return o.blown_up ? DirectionEnd::kBlownUp : DirectionEnd::kDone;
 }
 
 // Largest (load carried / own mass) over the bodies, by the planned geometry:
@@ -179,7 +115,17 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
     return r == StopReason::kNone ? StopReason::kCancelled : r;
   };
 
-  Simulation sim(in, p, dt, stop);
+  // Boxes within 3 mm of one another as planned: who wakes whom (sleeping).
+  const std::vector<std::vector<int>> neighbours = NearNeighbours(scene, kNeighbourGapMm);
+  if (n > 0) {
+    int64_t lo = scene.bodies[0].box.z, hi = scene.bodies[0].box.max_z();
+    for (const SceneBody& b : scene.bodies) {
+      lo = std::min(lo, b.box.z);
+      hi = std::max(hi, b.box.max_z());
+    }
+    report.load_height_mm = static_cast<double>(hi - lo);
+  }
+  Simulation sim(in, p, dt, stop, &neighbours);
   bool stopped = false;
   bool blown_up = false;
   std::string phase;
@@ -205,7 +151,7 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
   const int min_box = StepsFor(p.settle_min_per_box_s, dt);
   const int max_box = StepsFor(p.settle_per_box_s, dt);
   std::vector<char> keep(n, 0);
-  const PhaseTimer build_timer(sim.steps());
+  const PhaseTimer build_timer(sim.steps(), sim.body_steps());
   for (int k = 0; k < n && !stopped && !blown_up; ++k) {
     if (p.freeze_settled) {
       std::fill(keep.begin(), keep.end(), 0);
@@ -213,25 +159,34 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
       for (int i = 0; i < k; ++i) sim.SetFrozen(i, !(keep[i] || sim.moving(i)));
     }
     sim.Add(k);
-    const SettleOutcome o = sim.Settle(std::min(min_box, max_box), max_box,
-                                       /*end_on_move=*/p.stop_at_first_move);
+    SettleSpec settle;
+    settle.min_steps = std::min(min_box, max_box);
+    settle.max_steps = max_box;
+    settle.rest_steps = p.rest_steps;
+    settle.end_on_move = p.stop_at_first_move;
+    const SettleOutcome o = sim.Settle(settle);
     note_mover(o, "settling after " + in.Name(k) + " was placed");
     if (p.on_box) p.on_box(k + 1, n);
     if (report.first_moved_index >= 0) break;
   }
   report.build_steps = sim.steps();
-  report.build_time = build_timer.Stop(sim.steps(), dt);
+  report.build_time = build_timer.Stop(sim.steps(), sim.body_steps(), dt);
   // Final settle of what was built, everything dynamic.
-  const PhaseTimer final_timer(sim.steps());
+  const PhaseTimer final_timer(sim.steps(), sim.body_steps());
   if (!stopped && !blown_up && !(p.stop_at_first_move && report.first_moved_index >= 0)) {
     for (int i = 0; i < n; ++i) sim.SetFrozen(i, false);
-    const SettleOutcome o =
-        sim.Settle(std::min(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt)),
-                   StepsFor(p.final_settle_s, dt), /*end_on_move=*/p.stop_at_first_move,
-                   p.final_rest_steps, p.jitter_is_rest);
+    SettleSpec settle;
+    settle.min_steps = std::min(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt));
+    settle.max_steps = StepsFor(p.final_settle_s, dt);
+    settle.rest_steps = p.final_rest_steps;
+    settle.end_on_move = p.stop_at_first_move;
+    settle.jitter_is_rest = p.jitter_is_rest;
+    settle.sleep_after_windows = p.final_settle_sleep_windows;
+    const SettleOutcome o = sim.Settle(settle);
+    sim.WakeAll();
     note_mover(o, "in the final settle");
   }
-  report.final_settle_time = final_timer.Stop(sim.steps(), dt);
+  report.final_settle_time = final_timer.Stop(sim.steps(), sim.body_steps(), dt);
 
   report.steps = sim.steps();
   report.simulated_s = sim.steps() * dt;
@@ -257,45 +212,52 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
                                                                : Verdict::kStable;
 
   if (p.transport_test) {
-    static constexpr struct {
-      const char* name;
-      int dx, dy;
-    } kDirections[] = {{"+x", 1, 0}, {"-x", -1, 0}, {"+y", 0, 1}, {"-y", 0, -1}};
-    const PhaseTimer transport_timer(sim.steps());
-    const Simulation::Snapshot settled = sim.Save();
-    std::string blown_up_in, stopped_in;
-    for (const auto& d : kDirections) {
-      TransportResult t;
-      t.direction = d.name;
-      if (report.verdict != Verdict::kStable) {
+    const PhaseTimer transport_timer(sim.steps(), sim.body_steps());
+    if (report.verdict != Verdict::kStable) {
+      for (const char* d : {"+x", "-x", "+y", "-y"}) {
+        TransportResult t;
+        t.direction = d;
         t.reason = "not run: the load is UNSTABLE";
-      } else if (!blown_up_in.empty()) {
-        t.reason = "not run: the simulation blew up in direction " + blown_up_in;
-      } else if (!stopped_in.empty()) {
-        t.reason = absl::StrFormat("not run: the replay was stopped (%s) in direction %s",
-                                   StopReasonName(report.stopped), stopped_in);
-      } else {
-        const PhaseTimer direction_timer(sim.steps());
-        const DirectionEnd end = TransportDirection(sim, in, p, dt, settled, d.dx, d.dy, &t);
-        t.time = direction_timer.Stop(sim.steps(), dt);
-        report.transport_simulated_s += t.time.simulated_s;
-        if (end == DirectionEnd::kBlownUp) blown_up_in = d.name;
-        if (end == DirectionEnd::kStopped) {
-          // The build's verdict stands; what the test measured is kept.
-          stopped_in = d.name;
-          report.stopped = stop_reason();
-          t.reason = absl::StrFormat("%s (%s)", t.reason, StopReasonName(report.stopped));
-        }
+        t.eumos.reason = t.reason;
+        report.transport.push_back(std::move(t));
       }
-      report.transport.push_back(std::move(t));
+    } else {
+      const Simulation::Snapshot settled = sim.Save();
+      StaticsParams sp;
+      sp.friction = p.friction;
+      sp.support_gap_mm = p.support_gap_mm;
+      const std::vector<DirectionStatics> statics = PredictTransportLevels(scene, sp);
+      const TransportInput t{in, p, dt, settled, neighbours, statics, report.load_height_mm, stop};
+      bool transport_stopped = false;
+      report.transport = RunTransport(t, &transport_stopped);
+      // The build's verdict stands; what the test measured is kept.
+      if (transport_stopped) report.stopped = stop_reason();
     }
-    report.transport_time = transport_timer.Stop(sim.steps(), dt);
+    // The directions ran on several threads: wall time of the whole, the
+    // rest summed over the directions.
+    report.transport_time = PhaseTime{};
+    report.transport_time.wall_s =
+        transport_timer.Stop(sim.steps(), sim.body_steps(), dt).wall_s;
+    for (const TransportResult& t : report.transport) {
+      report.transport_time.simulated_s += t.time.simulated_s;
+      report.transport_time.steps += t.time.steps;
+      report.transport_time.body_steps += t.time.body_steps;
+      report.transport_time.cpu_s += t.time.cpu_s;
+    }
+    report.transport_simulated_s = report.transport_time.simulated_s;
   }
   report.wall_s = wall();
   return report;
 }
 
 }  // namespace
+
+double TransportLevelG(const ReplayParams& params, const std::string& direction) {
+  if (params.transport_preset == ReplayParams::TransportPreset::kEn12195) {
+    return direction == "+x" ? 0.8 : 0.5;
+  }
+  return params.transport_level_g;
+}
 
 absl::Status ValidateParams(const ReplayParams& p) {
   return ValidateOptions(ReplayOptions(), p, "params.");
@@ -319,23 +281,9 @@ absl::StatusOr<StabilityReport> Replay(const Plan& plan, const ReplayParams& par
                         "valid deck",
                         pallet.length_mm, pallet.width_mm, pallet.max_load_height_mm));
   }
-  // Loading order: by seq; equal seq keeps the placements' order.
-  std::vector<int> order(plan.placements.size());
-  std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
-    return plan.placements[a].seq < plan.placements[b].seq;
-  });
   Scene scene;
-  scene.statics.push_back(Box{0, 0, -kDeckThicknessMm, pallet.length_mm, pallet.width_mm,
-                              kDeckThicknessMm});
-  const int64_t height = pallet.max_load_height_mm > 0 ? pallet.max_load_height_mm
-                                                        : kMaxCoordinateMm;
-  scene.envelope = Box{0, 0, 0, pallet.length_mm, pallet.width_mm, height};
-  scene.bodies.reserve(order.size());
-  for (int i : order) {
-    const Placement& pl = plan.placements[i];
-    scene.bodies.push_back(SceneBody{pl.sku, pl.box, pl.weight_g / 1000.0});
-  }
+  std::vector<int> order;
+  PlanScene(plan, &scene, &order);
   Input in{scene, order};
   return Run(in, params, std::move(stop));
 }

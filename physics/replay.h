@@ -13,6 +13,7 @@
 // several times the final settle (four directions, every box dynamic).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -61,6 +62,10 @@ struct ReplayParams {
   // The rest window of the final settle (everything dynamic), steps; longer
   // than rest_steps (docs/PHYSICS-INVESTIGATION.md, "Replay parameters").
   int final_rest_steps = 48;
+  // In the final settle, a box at rest over this many rest windows in a row,
+  // no neighbour of which moved, is held where it stands as a static body
+  // until a neighbour (a box within 3 mm of it as planned) moves; 0 = never.
+  int final_settle_sleep_windows = 2;
   // In the final settle a box also counts as at rest over a window in which
   // it came no farther from its planned pose (displacement or rotation) than
   // it had already been, by more than the window's rest motion: it jitters
@@ -97,27 +102,92 @@ struct ReplayParams {
   // this, has moved; the load is UNSTABLE.
   double max_displacement_mm = 10.0;
   double max_rotation_deg = 2.0;
-  // Transport test (EUMOS 40509 spirit): tilted gravity in +x, -x, +y, -y,
-  // raised in steps up to the maximum; reports the largest level held. "+x"
-  // = the load is pushed toward +x by a horizontal a = level * g. A level is
-  // lost when a box moves past the verdict thresholds (measured from its pose
-  // at the start of the ramp).
+  // Transport test (EUMOS 40509): the load is pushed by a horizontal
+  // acceleration a = level * g (tilted gravity) in +x, -x, +y, -y; "+x" =
+  // the load is pushed toward +x. Each level simulated is a test of its own
+  // from the settled load (the world after the final settle, every box's
+  // pose and the contact caches, rebuilt): the acceleration rises from 0 to
+  // the level in transport_ramp_s (EUMOS 40509: at most 50 ms) and is held
+  // (below). The level is held when no box moves past the verdict
+  // thresholds (max_displacement_mm, max_rotation_deg, measured from its
+  // settled pose). Each direction reports the largest level held on the grid
+  // transport_step_g, 2 transport_step_g, ..., transport_max_g.
   bool transport_test = true;
   double transport_max_g = 0.5;
   double transport_step_g = 0.05;
-  double transport_hold_s = 1.0;  // time each level is held (at most)
-  // A level is held once it has run this long and the load is at rest
-  // (rest_*); a load that is moving runs the whole transport_hold_s.
+  double transport_ramp_s = 0.05;
+  // Each level is held at least transport_min_hold_s, then until the load is
+  // at rest (rest_*), at most transport_hold_s: a box that has begun to tip,
+  // or creeps, shows by then.
+  double transport_hold_s = 1.0;
   double transport_min_hold_s = 0.1;
+  // Whether a box that only jitters counts as at rest while a level is held
+  // (as jitter_is_rest in the final settle).
+  bool transport_jitter_is_rest = true;
+  // Which levels are simulated. kPredicted: rigid statics (physics/statics.h)
+  // predict each direction's limit; the grid level at or just below the
+  // prediction is simulated, then its neighbour on the side that result
+  // points to, then the grid is bisected between the largest level held and
+  // the smallest lost as long as they are more than a step apart (a load
+  // that holds a level is taken to hold every level below it; the EUMOS test
+  // counts when its level is on the grid). kRamp: every level from the
+  // first, one after the other in one world, each held from where the one
+  // before left the load, measured from the settled pose (the test until
+  // 2026-12-15, in a rebuilt world; 10 levels where kPredicted simulates 2-4).
+  enum class TransportSearch { kPredicted, kRamp };
+  TransportSearch transport_search = TransportSearch::kPredicted;
+  // The verdict by EUMOS 40509 in each direction, at transport_level_g (or
+  // the preset's level): the acceleration rises to it in transport_ramp_s
+  // and is held (eumos_hold_s), then falls back to 0 in transport_ramp_s
+  // and the load settles (at most final_settle_s). It passes when no box
+  // fell and the largest horizontal displacement of a box from its settled
+  // pose stays within eumos_elastic_fraction of the load height during the
+  // test (elastic deformation) and within eumos_permanent_fraction of it at
+  // the end (permanent deformation).
+  double transport_level_g = 0.5;
+  // kEn12195: the levels of EN 12195-1 for road transport instead, with +x
+  // the vehicle's forward direction: 0.8 g forward (+x), 0.5 g backward (-x)
+  // and sideways (+y, -y). TransportLevelG says which level a direction gets.
+  enum class TransportPreset { kUniform, kEn12195 };
+  TransportPreset transport_preset = TransportPreset::kUniform;
+  // The EUMOS test holds its level at least this long (the standard's dwell:
+  // at least 0.3 s), then as every level.
+  double eumos_hold_s = 0.3;
+  double eumos_elastic_fraction = 0.10;
+  double eumos_permanent_fraction = 0.05;
+  // Directions run in parallel, each in worlds of its own rebuilt from the
+  // settled load, on at most this many threads (0 = as many as the machine
+  // has cores, at most 4). The report is the same whatever the number.
+  int transport_threads = 0;
+  // While a level is held, a box at rest over transport_sleep_windows rest
+  // windows in a row (rest_steps each), no neighbour of which moved, is held
+  // where it stands as a static body until a neighbour (a box within 3 mm of
+  // it as planned) moves; 0 = never.
+  int transport_sleep_windows = 2;
+  // Settle under plain gravity in each test's world before the acceleration
+  // rises, s (at most; ends at rest after final_settle_min_s). 0 = none: the
+  // world starts from the settled load's poses and warm contacts.
+  double transport_settle_s = 0;
 
   // Progress of the build, for job watchers: called in the replaying thread
   // after each box has settled, with (boxes built so far, boxes in all).
   // Must be cheap. Empty = none.
   std::function<void(int done, int total)> on_box;
-  // Progress of the transport test, likewise: called as each level of a
-  // direction begins, with the direction ("+x" ...) and the level (g).
+  // Progress of the transport test: called as each simulated level of a
+  // direction begins, with the direction ("+x" ...) and the level (g). The
+  // directions run on threads of their own (transport_threads): calls come
+  // from those threads, one at a time (never concurrently), in an order
+  // that may change from run to run. Must be cheap.
   std::function<void(const std::string& direction, double level_g)> on_transport_level;
+  // Called once per direction when its test has ended, with the direction
+  // and how many directions have ended so far (1 ... 4). Same threads and
+  // rules as on_transport_level.
+  std::function<void(const std::string& direction, int directions_done)> on_transport_direction;
 };
+
+// The level at which the EUMOS 40509 verdict of `direction` ("+x", "-x",
+// "+y", "-y") is taken: transport_level_g, or the preset's.
+double TransportLevelG(const ReplayParams& params, const std::string& direction);
 
 // Checks the parameters: INVALID_ARGUMENT naming the field ("params.friction:
 // must be finite and >= 0, got nan") or OK.
@@ -145,18 +215,41 @@ struct BoxMotion {
 struct PhaseTime {
   double simulated_s = 0;
   int steps = 0;
+  int64_t body_steps = 0;  // bodies simulated, summed over the steps
   double wall_s = 0;
   double cpu_s = 0;
+};
+
+// The EUMOS 40509 verdict of one direction (ReplayParams::transport_level_g).
+struct EumosVerdict {
+  bool run = false;          // false: not tested (see reason)
+  double level_g = 0;        // the acceleration tested, g
+  bool passed = false;
+  // Largest horizontal displacement of a box from its settled pose during the
+  // test (elastic deformation) and after it (permanent), mm, and the limits
+  // they were held to (eumos_*_fraction of the load height).
+  double elastic_mm = 0;
+  double permanent_mm = 0;
+  double elastic_limit_mm = 0;
+  double permanent_limit_mm = 0;
+  bool fell = false;         // a box fell (ended half its height lower)
+  std::string reason;        // why it failed, or was not run
+  PhaseTime time;            // of this test (in TransportResult::time too)
 };
 
 struct TransportResult {
   std::string direction;    // "+x", "-x", "+y", "-y"
   double held_g = 0;        // largest acceleration (in g) the load held
-  // What ended the ramp: the first box that moved at the next level, or that
-  // the maximum was held.
+  // What ended the search: the first box that moved at the smallest level
+  // lost, or that the maximum was held.
   std::string reason;
+  // Rigid statics' prediction (physics/statics.h) and what gives it.
+  double predicted_g = 0;
+  std::string predicted_by;
+  int levels_simulated = 0;  // level tests run (the EUMOS test included)
+  EumosVerdict eumos;
   PhaseTime time;           // the whole direction
-  PhaseTime settle_time;    // of which the settle before the ramp
+  PhaseTime settle_time;    // of which settles before the acceleration rose
 };
 
 struct StabilityReport {
@@ -177,12 +270,14 @@ struct StabilityReport {
   // transport test (every direction; each one's own: TransportResult::time).
   PhaseTime build_time, final_settle_time, transport_time;
   std::vector<BoxMotion> boxes;
-  // Empty when the test was off. Run only on a STABLE build, in the world it
-  // was built in: before each direction the world is put back in its state
-  // after the final settle (every box's pose and the contact caches) and
-  // settled under plain gravity, so directions do not influence one another;
-  // an UNSTABLE load gets held_g = 0 in every direction.
+  // Empty when the test was off. Run only on a STABLE build, from the world
+  // it was built in as the final settle left it: each level is simulated in
+  // a world rebuilt from that state (every box's pose and the contact
+  // caches), so directions and levels do not influence one another; an
+  // UNSTABLE load gets held_g = 0 in every direction, and its EUMOS verdicts
+  // are not run.
   std::vector<TransportResult> transport;
+  double load_height_mm = 0;  // top of the highest box above the deck, as planned
   // Set when a stop request interrupted the replay. During the build or the
   // final settle the verdict is then NOT_RUN. During the transport test the
   // build's verdict stands: the directions finished keep their results, the

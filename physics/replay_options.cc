@@ -93,6 +93,58 @@ OptionTable<P> MakeTable() {
                                     "shortest time a transport level is held before it may count "
                                     "as held")
           .Range(0, 60).Unit("s").Applies(TransportOn).Internal(),
+      Opt<&P::final_settle_sleep_windows>("final_settle_sleep_windows", "",
+                                          "final settle: a box at rest this many windows in a "
+                                          "row, no neighbour of which moved, is held static "
+                                          "(0 = never)")
+          .Range(0, 1000000).Internal(),
+      Opt<&P::transport_ramp_s>("transport_ramp_s", "",
+                                "time the transport acceleration takes to rise to its level")
+          .Range(0, 10).Unit("s").Applies(TransportOn).Internal(),
+      Opt<&P::transport_jitter_is_rest>("transport_jitter_is_rest", "",
+                                        "a box jittering inside the reach it already had is at "
+                                        "rest while a transport level is held")
+          .Internal(),
+      Opt<&P::transport_search>("transport_search", "", "which transport levels are simulated")
+          .Choices({{"predicted", "", static_cast<int>(P::TransportSearch::kPredicted),
+                     "around the statics prediction, then bisection"},
+                    {"ramp", "", static_cast<int>(P::TransportSearch::kRamp),
+                     "every level in turn, in one world"}})
+          .Internal(),
+      Opt<&P::transport_level_g>("transport_level_g", "",
+                                 "acceleration of the EUMOS 40509 verdict in each direction")
+          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn).Internal(),
+      Opt<&P::transport_preset>("transport_preset", "",
+                                "the levels of the EUMOS 40509 verdict per direction")
+          .Choices({{"uniform", "", static_cast<int>(P::TransportPreset::kUniform),
+                     "transport_level_g in every direction"},
+                    {"en12195", "", static_cast<int>(P::TransportPreset::kEn12195),
+                     "EN 12195-1: 0.8 g forward (+x), 0.5 g backward and sideways"}})
+          .Internal(),
+      Opt<&P::eumos_hold_s>("eumos_hold_s", "",
+                            "time the EUMOS 40509 test holds its level (the standard: >= 0.3 s)")
+          .Range(0, 60).Unit("s").Applies(TransportOn).Internal(),
+      Opt<&P::eumos_elastic_fraction>("eumos_elastic_fraction", "",
+                                      "EUMOS 40509: largest elastic deformation, a fraction of "
+                                      "the load height")
+          .Range(0, 10).LoOpen().Applies(TransportOn).Internal(),
+      Opt<&P::eumos_permanent_fraction>("eumos_permanent_fraction", "",
+                                        "EUMOS 40509: largest permanent deformation, a fraction "
+                                        "of the load height")
+          .Range(0, 10).LoOpen().Applies(TransportOn).Internal(),
+      Opt<&P::transport_threads>("transport_threads", "",
+                                 "threads the transport directions run on (0 = the machine's "
+                                 "cores, at most 4)")
+          .Range(0, 64).Applies(TransportOn).Internal(),
+      Opt<&P::transport_sleep_windows>("transport_sleep_windows", "",
+                                       "transport test: a box at rest this many windows in a "
+                                       "row, no neighbour of which moved, is held static (0 = "
+                                       "never)")
+          .Range(0, 1000000).Applies(TransportOn).Internal(),
+      Opt<&P::transport_settle_s>("transport_settle_s", "",
+                                  "settle under plain gravity before each transport test (0 = "
+                                  "none)")
+          .Range(0, 600).Unit("s").Applies(TransportOn).Internal(),
   };
 }
 

@@ -1,10 +1,12 @@
-// Internal to physics/: one replay's world with its bookkeeping (which
+// Internal to physics/: one world of a replay with its bookkeeping (which
 // bodies are in it, their reference poses, how far they moved) and the settle
 // loop every phase of the replay runs.
 #pragma once
 
 #include <chrono>
 #include <ctime>
+#include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,7 +20,6 @@ namespace palletplan::physics::internal {
 inline constexpr double kTallLoadMm = 2000;  // above this the step halves
 inline constexpr int kStopPollEverySteps = 4;
 
-// ---------------------------------------------------------------------------
 // The scene with the names the report uses: body i of the scene is reported as
 // box report_index[i].
 struct Input {
@@ -36,16 +37,20 @@ inline double ThreadCpuSeconds() {
   return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
 }
 
-// Measures a phase from construction to Stop(): its simulation steps (of a
-// step counter the caller passes both times), wall time and this thread's CPU
-// time. Not thread-safe; one per phase.
+// Measures a phase from construction to Stop(): its simulation steps and
+// body steps (of the counters the caller passes both times), wall time and
+// this thread's CPU time. One per phase and thread.
 class PhaseTimer {
  public:
-  PhaseTimer(int steps_now)
-      : steps0_(steps_now), wall0_(std::chrono::steady_clock::now()), cpu0_(ThreadCpuSeconds()) {}
-  PhaseTime Stop(int steps_now, double dt) const {
+  PhaseTimer(int steps_now, int64_t body_steps_now)
+      : steps0_(steps_now),
+        body_steps0_(body_steps_now),
+        wall0_(std::chrono::steady_clock::now()),
+        cpu0_(ThreadCpuSeconds()) {}
+  PhaseTime Stop(int steps_now, int64_t body_steps_now, double dt) const {
     PhaseTime t;
     t.steps = steps_now - steps0_;
+    t.body_steps = body_steps_now - body_steps0_;
     t.simulated_s = t.steps * dt;
     t.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0_).count();
     t.cpu_s = ThreadCpuSeconds() - cpu0_;
@@ -54,6 +59,7 @@ class PhaseTimer {
 
  private:
   int steps0_;
+  int64_t body_steps0_;
   std::chrono::steady_clock::time_point wall0_;
   double cpu0_;
 };
@@ -63,6 +69,11 @@ inline int StepsFor(double seconds, double dt) {
   return std::max(1, static_cast<int>(std::ceil(seconds / dt - 1e-9)));
 }
 
+// For each body of the scene, the bodies whose planned boxes come within
+// gap_mm of its own in every axis (on top, below, beside, edge to edge), in
+// increasing order.
+std::vector<std::vector<int>> NearNeighbours(const Scene& scene, double gap_mm);
+
 // What a settle ended with.
 struct SettleOutcome {
   bool stopped = false;      // stop token fired
@@ -71,251 +82,141 @@ struct SettleOutcome {
   int first_mover = -1;      // body that passed a threshold in this settle
   int first_mover_step = -1;  // the run's step count when it did
   bool at_rest = false;      // ended because everything was at rest
+  int past_horizontal = -1;  // body past SettleSpec::end_above_horizontal_mm
+};
+
+// How a settle runs: at least min_steps and at most max_steps steps. Rest is
+// judged over windows of rest_steps steps (Bullet's resting contacts jitter,
+// so the mean velocity over a window is used, not the velocity of one step):
+// the settle ends at the end of the first window, after min_steps, in which
+// every simulated body moved less than rest_linear_mm_s and turned less than
+// rest_angular_deg_s on average.
+struct SettleSpec {
+  int min_steps = 0;
+  int max_steps = 0;
+  int rest_steps = 6;
+  // Also end at the first body past a threshold.
+  bool end_on_move = false;
+  // A body also counts as at rest over a window in which it came no farther
+  // from its reference than it had already been, by more than the window's
+  // rest motion (ReplayParams::jitter_is_rest).
+  bool jitter_is_rest = false;
+  // A body at rest over sleep_after_windows windows in a row, in none of
+  // which it moved more than in the window before (it is not speeding up:
+  // a box that has just begun to tip looks at rest for a while) and no
+  // neighbour of which (NearNeighbours) moved in the last one, sleeps
+  // (World::SetAsleep) until a neighbour moves. Windows while the gravity
+  // changes (gravity_at) do not count. 0 = no sleeping. REQUIRES: the
+  // Simulation has neighbours.
+  int sleep_after_windows = 0;
+  // When set, the gravity of each step (0, 1, ... of this settle), set before
+  // the step.
+  std::function<btVector3(int step)> gravity_at;
+  // End as soon as a body's horizontal displacement from its reference
+  // exceeds this, mm.
+  double end_above_horizontal_mm = std::numeric_limits<double>::infinity();
 };
 
 // A world with the scene's statics and the bookkeeping of one run: which
-// bodies are in it, their reference poses, how far they moved.
+// bodies are in it, their reference poses, how far they moved. Bodies are
+// addressed by their scene index. Not thread-safe; one per thread.
 class Simulation {
  public:
-  Simulation(const Input& in, const ReplayParams& p, double dt, StopToken stop)
-      : in_(in),
-        p_(p),
-        dt_(dt),
-        stop_(std::move(stop)),
-        world_(p, dt),
-        n_(static_cast<int>(in.scene.bodies.size())),
-        handle_(n_, -1),
-        gone_(n_, false),
-        moving_(n_, false),
-        reference_(n_),
-        window_pose_(n_),
-        window_disp_mm_(n_, 0.0),
-        window_rot_deg_(n_, 0.0),
-        max_disp_mm_(n_, 0.0),
-        max_rot_deg_(n_, 0.0),
-        moved_(n_, false) {
-    int64_t lowest = 0;
-    bool first = true;
-    for (const Box& s : in.scene.statics) {
-      world_.AddStatic(s);
-      lowest = first ? s.z : std::min(lowest, s.z);
-      first = false;
-    }
-    for (const SceneBody& b : in.scene.bodies) {
-      lowest = first ? b.box.z : std::min(lowest, b.box.z);
-      first = false;
-    }
-    out_of_world_z_m_ = lowest * kMmToM - 0.5;
-    for (int i = 0; i < n_; ++i) {
-      reference_[i] = btTransform(btQuaternion::getIdentity(), CentreM(in.scene.bodies[i].box));
-    }
-  }
+  // `neighbours` (NearNeighbours of the scene) is needed for sleeping; it
+  // must outlive the Simulation.
+  Simulation(const Input& in, const ReplayParams& p, double dt, StopToken stop,
+             const std::vector<std::vector<int>>* neighbours = nullptr);
 
-  // Adds body i, dynamic, at its planned pose.
-  void Add(int i) {
-    const SceneBody& b = in_.scene.bodies[i];
-    handle_[i] = world_.AddBody(b.box, b.mass_kg, reference_[i]);
-    window_pose_[i] = reference_[i];
-    active_dirty_ = true;
-  }
+  // Adds body i, dynamic, at its planned pose. REQUIRES: i is larger than
+  // every body added before (bodies come in scene order, so world handles
+  // grow with the scene index).
+  void Add(int i);
   bool added(int i) const { return handle_[i] >= 0; }
   bool gone(int i) const { return gone_[i]; }
   bool moving(int i) const { return moving_[i]; }
   bool frozen(int i) const { return added(i) && world_.frozen(handle_[i]); }
+  void SetFrozen(int i, bool frozen);
+  // Wakes every sleeping body.
+  void WakeAll();
 
-  void SetFrozen(int i, bool frozen) {
-    if (!added(i) || gone_[i] || world_.frozen(handle_[i]) == frozen) return;
-    world_.SetFrozen(handle_[i], frozen);
-    moving_[i] = false;
-    window_pose_[i] = world_.body(handle_[i]).getWorldTransform();
-    active_dirty_ = true;
-  }
-
-  void SetGravity(const btVector3& g) { world_.SetGravity(g); }
+  // Sets the gravity of the world (and of the bodies woken later).
+  void SetGravity(const btVector3& g);
+  const btVector3& gravity() const { return gravity_; }
 
   // From now on displacements are measured from the present poses.
-  void ResetReference() {
-    for (int i = 0; i < n_; ++i) {
-      if (added(i) && !gone_[i]) reference_[i] = world_.body(handle_[i]).getWorldTransform();
-      max_disp_mm_[i] = max_rot_deg_[i] = 0;
-      moved_[i] = false;
-    }
-  }
+  void ResetReference();
 
   // The state of the world to come back to: every body's pose and the
   // contact caches.
   struct Snapshot {
-    std::vector<btTransform> poses;  // identity for a body not added
+    std::vector<char> present;       // added and not gone
+    std::vector<btTransform> poses;  // identity for a body not present
     std::vector<World::SavedManifold> contacts;
   };
-  Snapshot Save() const {
-    Snapshot out{std::vector<btTransform>(n_, btTransform::getIdentity()), world_.SaveContacts()};
-    for (int i = 0; i < n_; ++i)
-      if (added(i)) out.poses[i] = world_.body(handle_[i]).getWorldTransform();
-    return out;
-  }
+  Snapshot Save() const;
+  // Puts every present body of the snapshot into this world at its saved
+  // pose, at rest, with the saved contact caches, and measures from there on
+  // (ResetReference). REQUIRES: no body added yet (a fresh Simulation of the
+  // same input).
+  void Load(const Snapshot& snapshot);
 
-  // Puts every body back at its saved pose, at rest, with the saved contact
-  // caches, and measures from there on (ResetReference). No body has left
-  // the world on a STABLE load, and a transport ramp ends at the first box
-  // past the limits, long before one could fall out of it.
-  void Restore(const Snapshot& snapshot) {
-    for (int i = 0; i < n_; ++i) {
-      if (!added(i) || gone_[i]) continue;
-      world_.SetPose(handle_[i], snapshot.poses[i]);
-      window_pose_[i] = snapshot.poses[i];
-      moving_[i] = false;
-    }
-    world_.RestoreContacts(snapshot.contacts);
-    ResetReference();
-  }
-
-  // Steps at least min_steps and at most max_steps. Rest is judged over
-  // windows of rest_steps steps (Bullet's resting contacts jitter, so the
-  // mean velocity over a window is used, not the velocity of one step): the
-  // settle ends at the end of the first window, after min_steps, in which
-  // every simulated body moved less than rest_linear_mm_s and turned less
-  // than rest_angular_deg_s on average. With `end_on_move` it also ends at the
-  // first body past a threshold.
-  // With `jitter_is_rest` a body also counts as at rest over a window in
-  // which it came no farther from its reference than it had already been,
-  // by more than the window's rest motion (ReplayParams::jitter_is_rest).
-  SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move) {
-    return Settle(min_steps, max_steps, end_on_move, p_.rest_steps, false);
-  }
-  SettleOutcome Settle(int min_steps, int max_steps, bool end_on_move, int rest_steps,
-                       bool jitter_is_rest) {
-    SettleOutcome out;
-    RefreshActive();
-    auto start_window = [&](int i, const btTransform& t) {
-      window_pose_[i] = t;
-      window_disp_mm_[i] = max_disp_mm_[i];
-      window_rot_deg_[i] = max_rot_deg_[i];
-    };
-    for (int i : active_) start_window(i, world_.body(handle_[i]).getWorldTransform());
-    const double window_s = rest_steps * dt_;
-    const double max_window_mm = p_.rest_linear_mm_s * window_s;
-    const double max_window_deg = p_.rest_angular_deg_s * window_s;
-    for (int s = 0; s < max_steps; ++s) {
-      if (steps_ % kStopPollEverySteps == 0 && stop_.stop_requested()) {
-        out.stopped = true;
-        return out;
-      }
-      RefreshActive();
-      world_.Step();
-      ++steps_;
-      for (int i : active_) {
-        if (!Check(i, &out)) return out;
-      }
-      if (out.first_mover >= 0 && end_on_move) return out;
-      if ((s + 1) % rest_steps != 0) continue;
-      bool at_rest = true;
-      for (int i : active_) {
-        if (gone_[i]) continue;
-        const btTransform& t = world_.body(handle_[i]).getWorldTransform();
-        const double mm = double((t.getOrigin() - window_pose_[i].getOrigin()).length()) / kMmToM;
-        const double deg =
-            RotationAngle(window_pose_[i].getRotation().inverse() * t.getRotation()) * kRadToDeg;
-        const bool went_farther = max_disp_mm_[i] - window_disp_mm_[i] > max_window_mm ||
-                                  max_rot_deg_[i] - window_rot_deg_[i] > max_window_deg;
-        moving_[i] = (mm > max_window_mm || deg > max_window_deg) &&
-                     (!jitter_is_rest || went_farther);
-        at_rest = at_rest && !moving_[i];
-        start_window(i, t);
-      }
-      if (at_rest && s + 1 >= min_steps) {
-        out.at_rest = true;
-        return out;
-      }
-    }
-    return out;
-  }
+  SettleOutcome Settle(const SettleSpec& spec);
 
   int steps() const { return steps_; }
+  // Bodies simulated, summed over the steps.
+  int64_t body_steps() const { return body_steps_; }
   double max_disp_mm(int i) const { return max_disp_mm_[i]; }
   double max_rot_deg(int i) const { return max_rot_deg_[i]; }
+  // Largest horizontal displacement from the reference seen, and now, mm.
+  double max_horizontal_mm(int i) const { return max_horizontal_mm_[i]; }
+  double HorizontalMm(int i) const;
   bool moved(int i) const { return moved_[i]; }
+  int asleep_count() const;
 
   // Ended lower than its planned base by more than half its height (a body
   // that dropped out of the world counts).
-  bool Fell(int i) const {
-    if (!added(i)) return false;
-    if (gone_[i]) return true;
-    const double z = world_.body(handle_[i]).getWorldTransform().getOrigin().z();
-    const Box& b = in_.scene.bodies[i].box;
-    return z < (b.z + b.size_z / 2.0) * kMmToM - b.size_z * 0.5 * kMmToM;
-  }
+  bool Fell(int i) const;
+  // The same measured from its reference pose.
+  bool FellFromReference(int i) const;
 
  private:
   // Checks body i after a step. False when the run must end (blow-up).
-  bool Check(int i, SettleOutcome* out) {
-    const btRigidBody& body = world_.body(handle_[i]);
-    const btTransform& t = body.getWorldTransform();
-    const btQuaternion q = t.getRotation();
-    if (!Finite(t.getOrigin()) || !std::isfinite(q.x()) || !std::isfinite(q.y()) ||
-        !std::isfinite(q.z()) || !std::isfinite(q.w())) {
-      out->blown_up = true;
-      out->blowup_reason =
-          absl::StrFormat("%s: non-finite transform at step %d", in_.Name(i), steps_);
-      return false;
-    }
-    const btVector3& v = body.getLinearVelocity();
-    const btVector3& w = body.getAngularVelocity();
-    if (!Finite(v) || !Finite(w) || v.length() > p_.runaway_speed_m_s) {
-      out->blown_up = true;
-      out->blowup_reason = absl::StrFormat("%s: runaway velocity %.3g m/s at step %d",
-                                           in_.Name(i), double(v.length()), steps_);
-      return false;
-    }
-    const double disp_mm = double((t.getOrigin() - reference_[i].getOrigin()).length()) / kMmToM;
-    const double rot_deg =
-        RotationAngle(reference_[i].getRotation().inverse() * q) * kRadToDeg;
-    max_disp_mm_[i] = std::max(max_disp_mm_[i], disp_mm);
-    max_rot_deg_[i] = std::max(max_rot_deg_[i], rot_deg);
-    if (!moved_[i] && (disp_mm > p_.max_displacement_mm || rot_deg > p_.max_rotation_deg)) {
-      moved_[i] = true;
-      if (out->first_mover < 0) {
-        out->first_mover = i;
-        out->first_mover_step = steps_;
-      }
-    }
-    if (t.getOrigin().z() < out_of_world_z_m_) {
-      world_.Remove(handle_[i]);
-      gone_[i] = true;
-      moving_[i] = false;
-      active_dirty_ = true;
-    }
-    return true;
-  }
-
-  void RefreshActive() {
-    if (!active_dirty_) return;
-    active_.clear();
-    for (int i = 0; i < n_; ++i) {
-      if (added(i) && !gone_[i] && !world_.frozen(handle_[i])) active_.push_back(i);
-    }
-    active_dirty_ = false;
-  }
+  bool Check(int i, SettleOutcome* out);
+  void RefreshActive();
+  // Window bookkeeping of body i from pose t on.
+  void StartWindow(int i, const btTransform& t);
+  // Sleeping decisions at the end of a rest window (SettleSpec).
+  void SleepOrWake(const SettleSpec& spec);
+  bool sleeping(int i) const { return added(i) && world_.asleep(handle_[i]); }
 
   const Input& in_;
   const ReplayParams& p_;
   const double dt_;
   const StopToken stop_;
+  const std::vector<std::vector<int>>* neighbours_;
   World world_;
   const int n_;
+  btVector3 gravity_;
   std::vector<int> handle_;
   std::vector<bool> gone_;
   std::vector<bool> moving_;
+  std::vector<int> rest_windows_;  // windows in a row at rest, not speeding up
+  std::vector<double> last_motion_;  // last window's motion / the rest motion
   std::vector<btTransform> reference_;
   std::vector<btTransform> window_pose_;  // pose at the start of the rest window
   // max_disp_mm_ / max_rot_deg_ at the start of the rest window
   std::vector<double> window_disp_mm_, window_rot_deg_;
-  std::vector<double> max_disp_mm_, max_rot_deg_;
+  std::vector<double> max_disp_mm_, max_rot_deg_, max_horizontal_mm_;
   std::vector<bool> moved_;
-  std::vector<int> active_;
+  std::vector<int> active_;  // added, not gone, not frozen, not asleep
   bool active_dirty_ = true;
   int steps_ = 0;
+  int64_t body_steps_ = 0;
   double out_of_world_z_m_ = -1;
 };
+
+// "box 3 'A' moved 12.0 mm / 0.50 deg from <from> (limits 10 mm / 2 deg)".
+std::string MoverText(const Simulation& sim, const Input& in, int i, const ReplayParams& p,
+                      const char* from = "its planned pose");
 
 }  // namespace palletplan::physics::internal

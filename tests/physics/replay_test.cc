@@ -484,14 +484,16 @@ TEST(ReplayStopTest, PastDeadlineIsNotRun) {
 }
 
 // A stop during the transport test keeps the build's STABLE verdict and what
-// the test measured before the stop.
+// the test measured before the stop. One thread: the directions run one
+// after the other, +x first.
 TEST(ReplayStopTest, StopDuringTheTransportTestKeepsTheVerdict) {
   StopSource source;
   std::vector<std::pair<std::string, double>> levels;
   ReplayParams params;
+  params.transport_threads = 1;
   params.on_transport_level = [&](const std::string& direction, double level_g) {
     levels.emplace_back(direction, level_g);
-    if (direction == "-x" && level_g > 0.09) source.RequestStop();
+    if (direction == "-x") source.RequestStop();
   };
   auto r = Replay(Column(4, 400, 300, 250, 10), params, source.token());
   ASSERT_TRUE(r.ok()) << r.status();
@@ -501,16 +503,20 @@ TEST(ReplayStopTest, StopDuringTheTransportTestKeepsTheVerdict) {
   // +x ran to its end: a level lost, not a stop.
   EXPECT_GE(r->transport[0].held_g, 0.1);
   EXPECT_EQ(r->transport[0].reason.find("stopped"), std::string::npos) << r->transport[0].reason;
-  // -x held 0.05 g, then the stop came during 0.1 g.
-  EXPECT_DOUBLE_EQ(r->transport[1].held_g, 0.05);
-  EXPECT_EQ(r->transport[1].reason, "stopped at 0.1 g, before the level was held (CANCELLED)");
+  EXPECT_TRUE(r->transport[0].eumos.run);
+  // -x was stopped in its first level (its EUMOS test): nothing held.
+  EXPECT_EQ(r->transport[1].held_g, 0);
+  EXPECT_EQ(r->transport[1].reason,
+            "stopped before the search ended; held 0 g so far (CANCELLED)");
+  EXPECT_FALSE(r->transport[1].eumos.run);
   for (int d : {2, 3}) {
     EXPECT_EQ(r->transport[d].held_g, 0);
-    EXPECT_EQ(r->transport[d].reason, "not run: the replay was stopped (CANCELLED) in direction -x");
+    EXPECT_EQ(r->transport[d].reason, "not run: the replay was stopped (CANCELLED)");
+    EXPECT_FALSE(r->transport[d].eumos.run);
   }
   ASSERT_FALSE(levels.empty());
-  EXPECT_EQ(levels.front(), (std::pair<std::string, double>{"+x", 0.05}));
-  EXPECT_EQ(levels.back(), (std::pair<std::string, double>{"-x", 0.1}));
+  EXPECT_EQ(levels.front().first, "+x");
+  EXPECT_EQ(levels.back().first, "-x");
 }
 
 // Two layers, the second shifted by half a box (each box on two), with the

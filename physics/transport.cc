@@ -1,0 +1,424 @@
+#include "physics/transport.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include "absl/strings/str_format.h"
+
+namespace palletplan::physics::internal {
+namespace {
+
+constexpr int kMaxThreads = 4;
+// After the EUMOS test the load settles at least this long (s) before its
+// permanent deformation is measured: the sway of a stack 1-2 m high dies
+// down in about a period, 0.1-0.2 s.
+constexpr double kReleaseMinS = 0.1;
+
+struct Direction {
+  const char* name;
+  int dx, dy;
+};
+constexpr Direction kDirections[] = {{"+x", 1, 0}, {"-x", -1, 0}, {"+y", 0, 1}, {"-y", 0, -1}};
+
+// The progress callbacks, one call at a time whatever thread calls.
+class Progress {
+ public:
+  explicit Progress(const ReplayParams& p) : p_(p) {}
+  void Level(const std::string& direction, double level_g) {
+    if (!p_.on_transport_level) return;
+    std::lock_guard<std::mutex> lock(mu_);
+    p_.on_transport_level(direction, level_g);
+  }
+  void Done(const std::string& direction) {
+    std::lock_guard<std::mutex> lock(mu_);
+    ++done_;
+    if (p_.on_transport_direction) p_.on_transport_direction(direction, done_);
+  }
+
+ private:
+  const ReplayParams& p_;
+  std::mutex mu_;
+  int done_ = 0;
+};
+
+void Add(const PhaseTime& t, PhaseTime* sum) {
+  sum->simulated_s += t.simulated_s;
+  sum->steps += t.steps;
+  sum->body_steps += t.body_steps;
+  sum->wall_s += t.wall_s;
+  sum->cpu_s += t.cpu_s;
+}
+
+// One simulated test: a world rebuilt from the settled load, the acceleration
+// raised to each of `levels` in turn (ramp, then hold), measured from the
+// settled poses.
+struct TrialSpec {
+  std::vector<double> levels;
+  bool end_on_move = true;  // end at the first box past the verdict thresholds
+  // EUMOS: end once a box is this far away horizontally (mm); then, if every
+  // level ran, take the acceleration away and settle (permanent deformation).
+  double elastic_limit_mm = std::numeric_limits<double>::infinity();
+  bool release = false;
+  double min_hold_s = 0;  // each level is held at least this long (then until at rest)
+};
+
+struct TrialResult {
+  enum class End { kHeld, kLost, kBlownUp, kStopped } end = End::kHeld;
+  int levels_held = 0;      // of spec.levels, in order
+  std::string why;          // the first mover (or blow-up) and where
+  int first_mover = -1;     // also when end_on_move is off
+  double elastic_mm = 0;    // largest horizontal displacement during the levels
+  int elastic_box = -1;
+  bool past_elastic = false;
+  bool released = false;
+  double permanent_mm = 0;  // after the release
+  int permanent_box = -1;
+  bool fell = false;
+  PhaseTime time, settle_time;
+};
+
+class DirectionRunner {
+ public:
+  DirectionRunner(const TransportInput& t, int direction, Progress* progress)
+      : t_(t), p_(t.params), index_(direction), d_(kDirections[direction]), progress_(progress) {}
+
+  TransportResult Run();
+  bool stopped() const { return stopped_; }
+
+ private:
+  TrialResult Trial(const TrialSpec& spec);
+  btVector3 Gravity(double level_g) const {
+    return btVector3(static_cast<btScalar>(d_.dx * level_g * kGravity),
+                     static_cast<btScalar>(d_.dy * level_g * kGravity),
+                     static_cast<btScalar>(-kGravity));
+  }
+  void Eumos(TransportResult* r, std::map<int, bool>* known, std::map<int, std::string>* why,
+             const std::vector<double>& grid);
+
+  const TransportInput& t_;
+  const ReplayParams& p_;
+  const int index_;
+  const Direction d_;
+  Progress* progress_;
+  PhaseTime time_, settle_time_;
+  int trials_ = 0;
+  bool stopped_ = false;
+};
+
+TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
+  ++trials_;
+  TrialResult r;
+  Simulation sim(t_.in, p_, t_.dt, t_.stop, &t_.neighbours);
+  const PhaseTimer timer(0, 0);
+  sim.Load(t_.settled);
+  const double dt = t_.dt;
+  auto finish = [&](TrialResult::End end) {
+    r.end = end;
+    r.time = timer.Stop(sim.steps(), sim.body_steps(), dt);
+    Add(r.time, &time_);
+    Add(r.settle_time, &settle_time_);
+    return r;
+  };
+  // What ended a settle, if it ends the trial.
+  auto ended = [&](const SettleOutcome& o, const std::string& when, const char* from) {
+    if (o.first_mover >= 0 && r.first_mover < 0) {
+      r.first_mover = o.first_mover;
+      r.why = absl::StrFormat("%s: %s", when, MoverText(sim, t_.in, o.first_mover, p_, from));
+    }
+    if (o.stopped) return TrialResult::End::kStopped;
+    if (o.blown_up) {
+      r.why = absl::StrFormat("%s: %s", when, o.blowup_reason);
+      return TrialResult::End::kBlownUp;
+    }
+    if (o.first_mover >= 0 && spec.end_on_move) return TrialResult::End::kLost;
+    if (o.past_horizontal >= 0) {
+      r.past_elastic = true;
+      return TrialResult::End::kLost;
+    }
+    return TrialResult::End::kHeld;
+  };
+  auto elastic = [&] {
+    for (int i = 0; i < static_cast<int>(t_.in.scene.bodies.size()); ++i) {
+      if (sim.max_horizontal_mm(i) > r.elastic_mm) {
+        r.elastic_mm = sim.max_horizontal_mm(i);
+        r.elastic_box = i;
+      }
+    }
+  };
+  if (p_.transport_settle_s > 0) {
+    const PhaseTimer settle_timer(sim.steps(), sim.body_steps());
+    SettleSpec s;
+    s.min_steps = std::min(StepsFor(p_.final_settle_min_s, dt), StepsFor(p_.transport_settle_s, dt));
+    s.max_steps = StepsFor(p_.transport_settle_s, dt);
+    s.rest_steps = p_.rest_steps;
+    s.end_on_move = true;
+    const SettleOutcome o = sim.Settle(s);
+    r.settle_time = settle_timer.Stop(sim.steps(), sim.body_steps(), dt);
+    const TrialResult::End end = ended(o, "while settling before the ramp", "its settled pose");
+    if (end != TrialResult::End::kHeld) return finish(end);
+    sim.ResetReference();
+  }
+  const int ramp_steps = StepsFor(p_.transport_ramp_s, dt);
+  const int hold_steps = StepsFor(p_.transport_hold_s, dt);
+  const int min_hold_steps = std::min(StepsFor(spec.min_hold_s, dt), hold_steps);
+  const char* from = spec.levels.size() > 1 ? "its pose when the ramp began" : "its settled pose";
+  double previous = 0;
+  for (double level : spec.levels) {
+    progress_->Level(d_.name, level);
+    if (ramp_steps > 0) {
+      SettleSpec ramp;
+      ramp.min_steps = ramp.max_steps = ramp_steps;
+      ramp.rest_steps = p_.rest_steps;
+      ramp.end_on_move = spec.end_on_move;
+      ramp.end_above_horizontal_mm = spec.elastic_limit_mm;
+      ramp.gravity_at = [&, previous, level](int s) {
+        return Gravity(previous + (level - previous) * (s + 1) / ramp_steps);
+      };
+      const TrialResult::End end =
+          ended(sim.Settle(ramp), absl::StrFormat("at %g g", level), from);
+      if (end != TrialResult::End::kHeld) {
+        elastic();
+        return finish(end);
+      }
+    }
+    sim.SetGravity(Gravity(level));
+    SettleSpec hold;
+    hold.min_steps = min_hold_steps;
+    hold.max_steps = hold_steps;
+    hold.rest_steps = p_.rest_steps;
+    hold.end_on_move = spec.end_on_move;
+    hold.sleep_after_windows = p_.transport_sleep_windows;
+    hold.jitter_is_rest = p_.transport_jitter_is_rest;
+    hold.end_above_horizontal_mm = spec.elastic_limit_mm;
+    const TrialResult::End end = ended(sim.Settle(hold), absl::StrFormat("at %g g", level), from);
+    if (end != TrialResult::End::kHeld) {
+      elastic();
+      return finish(end);
+    }
+    ++r.levels_held;
+    previous = level;
+  }
+  elastic();
+  if (spec.release) {
+    sim.WakeAll();
+    SettleSpec down;
+    down.min_steps = down.max_steps = ramp_steps;
+    down.rest_steps = p_.rest_steps;
+    down.gravity_at = [&, previous](int s) {
+      return Gravity(previous * (1.0 - static_cast<double>(s + 1) / ramp_steps));
+    };
+    SettleOutcome o = ramp_steps > 0 ? sim.Settle(down) : SettleOutcome{};
+    if (!o.stopped && !o.blown_up) {
+      sim.SetGravity(Gravity(0));
+      SettleSpec rest;
+      rest.min_steps = std::min(StepsFor(kReleaseMinS, dt), StepsFor(p_.final_settle_s, dt));
+      rest.max_steps = StepsFor(p_.final_settle_s, dt);
+      rest.rest_steps = p_.rest_steps;
+      rest.jitter_is_rest = p_.jitter_is_rest;
+      rest.sleep_after_windows = p_.transport_sleep_windows;
+      o = sim.Settle(rest);
+    }
+    if (o.stopped) return finish(TrialResult::End::kStopped);
+    if (o.blown_up) {
+      r.why = "after the acceleration: " + o.blowup_reason;
+      return finish(TrialResult::End::kBlownUp);
+    }
+    r.released = true;
+    for (int i = 0; i < static_cast<int>(t_.in.scene.bodies.size()); ++i) {
+      if (!t_.settled.present[i]) continue;
+      const double mm = sim.HorizontalMm(i);
+      if (mm > r.permanent_mm) {
+        r.permanent_mm = mm;
+        r.permanent_box = i;
+      }
+      r.fell = r.fell || sim.FellFromReference(i);
+    }
+  }
+  return finish(TrialResult::End::kHeld);
+}
+
+// The EUMOS 40509 test of this direction; a level on the grid it settles
+// goes into `known`.
+void DirectionRunner::Eumos(TransportResult* r, std::map<int, bool>* known,
+                            std::map<int, std::string>* why, const std::vector<double>& grid) {
+  EumosVerdict& e = r->eumos;
+  e.level_g = TransportLevelG(p_, d_.name);
+  e.elastic_limit_mm = p_.eumos_elastic_fraction * t_.load_height_mm;
+  e.permanent_limit_mm = p_.eumos_permanent_fraction * t_.load_height_mm;
+  TrialSpec spec;
+  spec.levels = {e.level_g};
+  spec.end_on_move = false;
+  spec.elastic_limit_mm = e.elastic_limit_mm;
+  spec.release = true;
+  spec.min_hold_s = p_.eumos_hold_s;
+  const TrialResult tr = Trial(spec);
+  if (tr.end == TrialResult::End::kStopped) {
+    stopped_ = true;
+    e.reason = "stopped before the test ended";
+    return;
+  }
+  e.run = true;
+  e.time = tr.time;
+  e.elastic_mm = tr.elastic_mm;
+  e.permanent_mm = tr.released ? tr.permanent_mm : -1;
+  e.fell = tr.fell;
+  if (tr.end == TrialResult::End::kBlownUp) {
+    e.reason = "the simulation blew up: " + tr.why;
+  } else if (tr.past_elastic) {
+    e.reason = absl::StrFormat("%s moved %.0f mm sideways, over the elastic limit of %.0f mm",
+                               t_.in.Name(tr.elastic_box), tr.elastic_mm, e.elastic_limit_mm);
+  } else if (tr.fell) {
+    e.reason = "a box fell";
+  } else if (tr.permanent_mm > e.permanent_limit_mm) {
+    e.reason = absl::StrFormat("%s ended %.0f mm from its place, over the permanent limit of %.0f mm",
+                               t_.in.Name(tr.permanent_box), tr.permanent_mm, e.permanent_limit_mm);
+  } else {
+    e.passed = true;
+  }
+  for (size_t k = 0; k < grid.size(); ++k) {
+    if (std::fabs(grid[k] - e.level_g) > 1e-9) continue;
+    // Held by the verdict thresholds: no box past them during ramp and hold.
+    if (tr.end == TrialResult::End::kBlownUp || tr.past_elastic || tr.first_mover >= 0) {
+      (*known)[static_cast<int>(k) + 1] = false;
+      (*why)[static_cast<int>(k) + 1] = tr.why;
+    } else {
+      (*known)[static_cast<int>(k) + 1] = true;
+    }
+  }
+}
+
+TransportResult DirectionRunner::Run() {
+  TransportResult r;
+  r.direction = d_.name;
+  const DirectionStatics& st = t_.statics[index_];
+  r.predicted_g = st.level_g;
+  r.predicted_by = st.tip_g <= st.slide_g && st.tip_box >= 0
+                       ? absl::StrFormat("%s tips", t_.in.Name(st.tip_box))
+                       : "a box slides (friction)";
+  // The grid: index k = 1..K is grid[k - 1]; 0 is plain gravity (held).
+  std::vector<double> grid;
+  const int steps = static_cast<int>(std::floor(p_.transport_max_g / p_.transport_step_g + 1e-9));
+  for (int k = 1; k <= steps; ++k) grid.push_back(k * p_.transport_step_g);
+  if (grid.empty() || grid.back() < p_.transport_max_g - 1e-9) grid.push_back(p_.transport_max_g);
+  const int K = static_cast<int>(grid.size());
+  std::map<int, bool> known;              // grid index -> held
+  std::map<int, std::string> lost_why;    // grid index -> first mover
+  r.reason = absl::StrFormat("held the maximum, %g g", p_.transport_max_g);
+
+  if (p_.transport_search == ReplayParams::TransportSearch::kRamp) {
+    TrialSpec spec;
+    spec.levels = grid;
+    spec.min_hold_s = p_.transport_min_hold_s;
+    const TrialResult tr = Trial(spec);
+    r.held_g = tr.levels_held > 0 ? grid[tr.levels_held - 1] : 0;
+    r.eumos.reason = "not run: the ramp search (kRamp) does not test it";
+    if (tr.end == TrialResult::End::kStopped) {
+      stopped_ = true;
+      r.reason = absl::StrFormat("stopped at %g g, before the level was held",
+                                 grid[std::min(tr.levels_held, K - 1)]);
+    } else if (tr.end != TrialResult::End::kHeld) {
+      r.reason = tr.why;
+    }
+  } else {
+    Eumos(&r, &known, &lost_why, grid);
+    // Bisection between the largest index held (lo) and the smallest lost
+    // (hi), starting from the prediction and its neighbour.
+    auto bounds = [&](int* lo, int* hi) {
+      *lo = 0;
+      *hi = K + 1;
+      for (const auto& [k, held] : known) {
+        if (held) *lo = std::max(*lo, k);
+      }
+      for (const auto& [k, held] : known) {
+        if (!held && k > *lo) *hi = std::min(*hi, k);
+      }
+    };
+    auto test = [&](int k) {
+      TrialSpec spec;
+      spec.levels = {grid[k - 1]};
+      spec.min_hold_s = p_.transport_min_hold_s;
+      const TrialResult tr = Trial(spec);
+      if (tr.end == TrialResult::End::kStopped) {
+        stopped_ = true;
+        return;
+      }
+      known[k] = tr.end == TrialResult::End::kHeld;
+      if (!known[k]) lost_why[k] = tr.why;
+    };
+    int start = K;
+    for (int k = 1; k <= K; ++k) {
+      if (grid[k - 1] > st.level_g + 1e-9) {
+        start = k - 1;
+        break;
+      }
+    }
+    start = std::clamp(start, 1, K);
+    int lo, hi;
+    bounds(&lo, &hi);
+    if (!stopped_ && start > lo && start < hi) test(start);
+    bounds(&lo, &hi);
+    if (!stopped_ && hi - lo > 1) {
+      // The neighbour on the side the first test points to.
+      const int k = known.count(start) && !known[start] ? start - 1 : start + 1;
+      if (k > lo && k < hi) test(k);
+    }
+    for (bounds(&lo, &hi); !stopped_ && hi - lo > 1; bounds(&lo, &hi)) test((lo + hi) / 2);
+    r.held_g = lo > 0 ? grid[lo - 1] : 0;
+    if (stopped_) {
+      r.reason = absl::StrFormat("stopped before the search ended; held %g g so far", r.held_g);
+    } else if (hi <= K) {
+      r.reason = lost_why[hi];
+    }
+  }
+  r.levels_simulated = trials_;
+  r.time = time_;
+  r.settle_time = settle_time_;
+  progress_->Done(d_.name);
+  return r;
+}
+
+}  // namespace
+
+std::vector<TransportResult> RunTransport(const TransportInput& t, bool* stopped) {
+  const int n_dir = static_cast<int>(std::size(kDirections));
+  std::vector<TransportResult> out(n_dir);
+  std::vector<char> dir_stopped(n_dir, 0);
+  Progress progress(t.params);
+  std::atomic<int> next{0};
+  auto stop_name = [&] {
+    const StopReason r = t.stop.Poll();
+    return StopReasonName(r == StopReason::kNone ? StopReason::kCancelled : r);
+  };
+  auto work = [&] {
+    for (int k = next++; k < n_dir; k = next++) {
+      if (t.stop.stop_requested()) {
+        out[k].direction = kDirections[k].name;
+        out[k].reason = absl::StrFormat("not run: the replay was stopped (%s)", stop_name());
+        out[k].eumos.reason = out[k].reason;
+        dir_stopped[k] = 1;
+        continue;
+      }
+      DirectionRunner runner(t, k, &progress);
+      out[k] = runner.Run();
+      dir_stopped[k] = runner.stopped();
+      if (runner.stopped()) out[k].reason += absl::StrFormat(" (%s)", stop_name());
+    }
+  };
+  int threads = t.params.transport_threads;
+  if (threads <= 0) threads = static_cast<int>(std::thread::hardware_concurrency());
+  threads = std::clamp(threads, 1, std::min(kMaxThreads, n_dir));
+  std::vector<std::thread> pool;
+  for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+  work();
+  for (std::thread& th : pool) th.join();
+  *stopped = std::any_of(dir_stopped.begin(), dir_stopped.end(), [](char c) { return c != 0; });
+  return out;
+}
+
+}  // namespace palletplan::physics::internal
