@@ -1,22 +1,38 @@
-// replay_bench: wall time of the physics replay (build sequence + settle, and
-// separately the transport test) on generated stable pallets, or on plan
-// files.
+// replay_bench: cost of the physics replay (build sequence + final settle, and
+// the transport test) on generated stable pallets, or on plan files.
 //
-//   replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I]
-//                [--heavy-ratio R] [--only NAME]
+//   replay_bench [options] [--only NAME]
 //       generated pallets: column grids and interlocked (brick) stacks of
-//       50 and 600 boxes, and a case under a 20 kg box at three mass ratios
-//   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]
+//       50 and 600 boxes, and a case under a 20 kg box at four mass ratios
+//   replay_bench [options] PLAN.json ORDER.json [PLAN ORDER ...]
 //       plan files in the docs/FORMATS.md shape; masses from the order's items
 //       (by sku), or from a placement's "weight_kg" when it has one.
 //
-// --depth D sets ReplayParams::settle_support_depth (-1 = all the way down).
-// --iterations I sets the solver iterations, the heavy-load ones included.
-// --full turns off freezing of settled boxes (every placed box simulated every
-// step) to compare. --speeds-only sets ReplayParams::jitter_is_rest false (the
-// final settle's rest judged by the rest speeds alone, the rule before
-// 2026-12-14). Prints one line per case: boxes, verdict, steps, simulated
-// seconds, median wall seconds over the repetitions, first mover.
+// Options (each sets one ReplayParams field; default: the field's default,
+// transport test off):
+//   --reps N              repetitions (median times), default 5
+//   --transport           transport test on
+//   --depth D             settle_support_depth (-1 = all the way down)
+//   --iterations I        solver_iterations and heavy_load_solver_iterations
+//   --heavy-ratio R       heavy_load_ratio
+//   --heavy-iterations I  heavy_load_solver_iterations
+//   --heavy-step S        heavy_load_time_step_s
+//   --full                freeze_settled false (every placed box simulated)
+//   --speeds-only         jitter_is_rest false (final settle: the rest speeds alone)
+//   --final-sleep W       final_settle_sleep_windows
+//   --search ramp|predicted  transport_search
+//   --ramp S --hold S --min-hold S  transport_ramp_s, _hold_s, _min_hold_s
+//   --transport-jitter / --no-transport-jitter  transport_jitter_is_rest
+//   --sleep W             transport_sleep_windows
+//   --pre-settle S        transport_settle_s
+//   --threads N           transport_threads
+//   --level G / --en12195 transport_level_g / the EN 12195-1 preset
+// Prints per case: boxes, verdict, steps, simulated seconds, median wall and
+// CPU seconds (every thread of the process) over the repetitions, the levels
+// held; then where the time went (build, final settle, transport: simulated
+// seconds, steps, bodies simulated per step, CPU and wall time of the last
+// repetition) and per direction the statics' prediction, the levels
+// simulated and the EUMOS 40509 verdict.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
@@ -231,14 +247,15 @@ int main(int argc, char** argv) {
       params.transport_level_g = std::atof(argv[++i]);
     } else if (a == "--en12195") {
       params.transport_preset = physics::ReplayParams::TransportPreset::kEn12195;
-    } else if (a == "--transport-jitter") {
-      params.transport_jitter_is_rest = true;
+    } else if (a == "--transport-jitter" || a == "--no-transport-jitter") {
+      params.transport_jitter_is_rest = a == "--transport-jitter";
     } else if (a == "--full") {
       params.freeze_settled = false;
     } else if (a == "--speeds-only") {
       params.jitter_is_rest = false;
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
+      std::printf("usage: replay_bench [options] [--only NAME] [PLAN.json ORDER.json]...\n"
+                  "(options: the comment at the top of bench/replay_bench.cc)\n");
       return 0;
     } else {
       files.push_back(a);

@@ -65,7 +65,7 @@ struct ReplayParams {
   // In the final settle, a box at rest over this many rest windows in a row,
   // no neighbour of which moved, is held where it stands as a static body
   // until a neighbour (a box within 3 mm of it as planned) moves; 0 = never.
-  int final_settle_sleep_windows = 2;
+  int final_settle_sleep_windows = 0;
   // In the final settle a box also counts as at rest over a window in which
   // it came no farther from its planned pose (displacement or rotation) than
   // it had already been, by more than the window's rest motion: it jitters
@@ -133,7 +133,7 @@ struct ReplayParams {
   // counts when its level is on the grid). kRamp: every level from the
   // first, one after the other in one world, each held from where the one
   // before left the load, measured from the settled pose (the test until
-  // 2026-12-15, in a rebuilt world; 10 levels where kPredicted simulates 2-4).
+  // 2026-12-22, in a rebuilt world; 10 levels where kPredicted simulates 2-4).
   enum class TransportSearch { kPredicted, kRamp };
   TransportSearch transport_search = TransportSearch::kPredicted;
   // The verdict by EUMOS 40509 in each direction, at transport_level_g (or
@@ -150,8 +150,9 @@ struct ReplayParams {
   // and sideways (+y, -y). TransportLevelG says which level a direction gets.
   enum class TransportPreset { kUniform, kEn12195 };
   TransportPreset transport_preset = TransportPreset::kUniform;
-  // The EUMOS test holds its level at least this long (the standard's dwell:
-  // at least 0.3 s), then as every level.
+  // The EUMOS test holds its level this long (the standard's dwell: at least
+  // 0.3 s), then takes it away, moving or not (the standard's test rig
+  // brakes its platform gently after the dwell).
   double eumos_hold_s = 0.3;
   double eumos_elastic_fraction = 0.10;
   double eumos_permanent_fraction = 0.05;
@@ -226,8 +227,10 @@ struct EumosVerdict {
   double level_g = 0;        // the acceleration tested, g
   bool passed = false;
   // Largest horizontal displacement of a box from its settled pose during the
-  // test (elastic deformation) and after it (permanent), mm, and the limits
-  // they were held to (eumos_*_fraction of the load height).
+  // test, the acceleration's fall included (elastic deformation), and once
+  // the load has come to rest after it (permanent; -1 when the test ended at
+  // the elastic limit), mm, and the limits they were held to
+  // (eumos_*_fraction of the load height).
   double elastic_mm = 0;
   double permanent_mm = 0;
   double elastic_limit_mm = 0;

@@ -65,7 +65,10 @@ struct TrialSpec {
   // level ran, take the acceleration away and settle (permanent deformation).
   double elastic_limit_mm = std::numeric_limits<double>::infinity();
   bool release = false;
-  double min_hold_s = 0;  // each level is held at least this long (then until at rest)
+  // Each level is held at least min_hold_s, then until at rest, at most
+  // max_hold_s.
+  double min_hold_s = 0;
+  double max_hold_s = 0;
 };
 
 struct TrialResult {
@@ -73,7 +76,7 @@ struct TrialResult {
   int levels_held = 0;      // of spec.levels, in order
   std::string why;          // the first mover (or blow-up) and where
   int first_mover = -1;     // also when end_on_move is off
-  double elastic_mm = 0;    // largest horizontal displacement during the levels
+  double elastic_mm = 0;    // largest horizontal displacement during the test
   int elastic_box = -1;
   bool past_elastic = false;
   bool released = false;
@@ -165,7 +168,7 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
     sim.ResetReference();
   }
   const int ramp_steps = StepsFor(p_.transport_ramp_s, dt);
-  const int hold_steps = StepsFor(p_.transport_hold_s, dt);
+  const int hold_steps = StepsFor(spec.max_hold_s, dt);
   const int min_hold_steps = std::min(StepsFor(spec.min_hold_s, dt), hold_steps);
   const char* from = spec.levels.size() > 1 ? "its pose when the ramp began" : "its settled pose";
   double previous = 0;
@@ -230,6 +233,7 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
       return finish(TrialResult::End::kBlownUp);
     }
     r.released = true;
+    elastic();  // the largest displacement, while the acceleration fell too
     for (int i = 0; i < static_cast<int>(t_.in.scene.bodies.size()); ++i) {
       if (!t_.settled.present[i]) continue;
       const double mm = sim.HorizontalMm(i);
@@ -256,7 +260,9 @@ void DirectionRunner::Eumos(TransportResult* r, std::map<int, bool>* known,
   spec.end_on_move = false;
   spec.elastic_limit_mm = e.elastic_limit_mm;
   spec.release = true;
-  spec.min_hold_s = p_.eumos_hold_s;
+  // The standard's test: the level is held for the dwell, then taken away,
+  // whether or not the load has come to rest.
+  spec.min_hold_s = spec.max_hold_s = p_.eumos_hold_s;
   const TrialResult tr = Trial(spec);
   if (tr.end == TrialResult::End::kStopped) {
     stopped_ = true;
@@ -315,6 +321,7 @@ TransportResult DirectionRunner::Run() {
     TrialSpec spec;
     spec.levels = grid;
     spec.min_hold_s = p_.transport_min_hold_s;
+    spec.max_hold_s = p_.transport_hold_s;
     const TrialResult tr = Trial(spec);
     r.held_g = tr.levels_held > 0 ? grid[tr.levels_held - 1] : 0;
     r.eumos.reason = "not run: the ramp search (kRamp) does not test it";
@@ -343,6 +350,7 @@ TransportResult DirectionRunner::Run() {
       TrialSpec spec;
       spec.levels = {grid[k - 1]};
       spec.min_hold_s = p_.transport_min_hold_s;
+      spec.max_hold_s = p_.transport_hold_s;
       const TrialResult tr = Trial(spec);
       if (tr.end == TrialResult::End::kStopped) {
         stopped_ = true;
