@@ -10,7 +10,7 @@
 
 namespace palletplan::physics::internal {
 
-inline constexpr int64_t kMaxBodySizeMm = 100000;  // 100 m
+inline constexpr int64_t kMaxBodySizeMm = 100000;     // 100 m
 inline constexpr int64_t kMaxCoordinateMm = 1000000;  // 1 km from the origin
 
 // Checks the scene's bodies and statics (ReplayScene's pre-checks). On

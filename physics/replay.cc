@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numeric>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -84,65 +85,33 @@ double LargestLoadRatio(const Scene& scene, const std::vector<std::vector<int>>&
   return ratio;
 }
 
-absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
-                                    StopToken stop) {
-  const auto wall_start = std::chrono::steady_clock::now();
-  RETURN_IF_ERROR(ValidateParams(params));
-  std::vector<std::vector<int>> supporters;
-  RETURN_IF_ERROR(PreCheck(in, params, &supporters));
-  ReplayParams p = params;
-  if (LargestLoadRatio(in.scene, supporters) > p.heavy_load_ratio) {
-    p.solver_iterations = std::max(p.solver_iterations, p.heavy_load_solver_iterations);
-    if (p.time_step_s == 0)
-      p.time_step_s = std::min(AutoTimeStep(in.scene, p), p.heavy_load_time_step_s);
-  }
-
-  const Scene& scene = in.scene;
-  const int n = static_cast<int>(scene.bodies.size());
-  const double dt = AutoTimeStep(scene, p);
-  StabilityReport report;
-  report.max_displacement_mm = p.max_displacement_mm;
-  report.max_rotation_deg = p.max_rotation_deg;
-  report.time_step_s = dt;
-  report.solver_iterations = p.solver_iterations;
-  auto wall = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  };
-  // Why the replay was interrupted (a stop seen by a settle is a cancel when
-  // the token no longer says).
-  auto stop_reason = [&] {
-    const StopReason r = stop.Poll();
-    return r == StopReason::kNone ? StopReason::kCancelled : r;
-  };
-
-  // Boxes within 3 mm of one another as planned: who wakes whom (sleeping).
-  const std::vector<std::vector<int>> neighbours = NearNeighbours(scene, kNeighbourGapMm);
-  if (n > 0) {
-    int64_t lo = scene.bodies[0].box.z, hi = scene.bodies[0].box.max_z();
-    for (const SceneBody& b : scene.bodies) {
-      lo = std::min(lo, b.box.z);
-      hi = std::max(hi, b.box.max_z());
-    }
-    report.load_height_mm = static_cast<double>(hi - lo);
-  }
+// The build, box after box, and the final settle, in a world of their own:
+// fills the report's verdict (NOT_RUN with `stopped` when a stop came), the
+// boxes' motions, steps and times. Returns the settled load when the
+// transport test is to run on it (STABLE, test on).
+std::optional<Simulation::Snapshot> BuildAndSettle(
+    const Input& in, const ReplayParams& p, double dt,
+    const std::vector<std::vector<int>>& supporters,
+    const std::vector<std::vector<int>>& neighbours, const StopToken& stop,
+    StabilityReport* report) {
+  const int n = static_cast<int>(in.scene.bodies.size());
   Simulation sim(in, p, dt, stop, &neighbours);
   bool stopped = false;
   bool blown_up = false;
-  std::string phase;
   auto note_mover = [&](const SettleOutcome& o, const std::string& when) {
-    if (o.first_mover >= 0 && report.first_moved_index < 0) {
-      report.first_moved_index = in.report_index[o.first_mover];
+    if (o.first_mover >= 0 && report->first_moved_index < 0) {
+      report->first_moved_index = in.report_index[o.first_mover];
       // The step it passed the limits; MoverText gives its largest motion
       // by the end of that settle.
-      report.first_moved_step = o.first_mover_step;
-      report.reason = absl::StrFormat("%s; past the limits at step %d (%.3f s), %s",
-                                      MoverText(sim, in, o.first_mover, p), o.first_mover_step,
-                                      o.first_mover_step * dt, when);
+      report->first_moved_step = o.first_mover_step;
+      report->reason = absl::StrFormat("%s; past the limits at step %d (%.3f s), %s",
+                                       MoverText(sim, in, o.first_mover, p), o.first_mover_step,
+                                       o.first_mover_step * dt, when);
     }
     if (o.blown_up) {
       blown_up = true;
-      report.reason = o.blowup_reason + ", " + when +
-                      (report.reason.empty() ? "" : "; before that: " + report.reason);
+      report->reason = o.blowup_reason + ", " + when +
+                       (report->reason.empty() ? "" : "; before that: " + report->reason);
     }
     stopped = stopped || o.stopped;
   };
@@ -167,13 +136,13 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
     const SettleOutcome o = sim.Settle(settle);
     note_mover(o, "settling after " + in.Name(k) + " was placed");
     if (p.on_box) p.on_box(k + 1, n);
-    if (report.first_moved_index >= 0) break;
+    if (report->first_moved_index >= 0) break;
   }
-  report.build_steps = sim.steps();
-  report.build_time = build_timer.Stop(sim.steps(), sim.body_steps(), dt);
+  report->build_steps = sim.steps();
+  report->build_time = build_timer.Stop(sim.steps(), sim.body_steps(), dt);
   // Final settle of what was built, everything dynamic.
   const PhaseTimer final_timer(sim.steps(), sim.body_steps());
-  if (!stopped && !blown_up && !(p.stop_at_first_move && report.first_moved_index >= 0)) {
+  if (!stopped && !blown_up && !(p.stop_at_first_move && report->first_moved_index >= 0)) {
     for (int i = 0; i < n; ++i) sim.SetFrozen(i, false);
     SettleSpec settle;
     settle.min_steps = std::min(StepsFor(p.final_settle_min_s, dt), StepsFor(p.final_settle_s, dt));
@@ -186,66 +155,110 @@ absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
     sim.WakeAll();
     note_mover(o, "in the final settle");
   }
-  report.final_settle_time = final_timer.Stop(sim.steps(), sim.body_steps(), dt);
+  report->final_settle_time = final_timer.Stop(sim.steps(), sim.body_steps(), dt);
 
-  report.steps = sim.steps();
-  report.simulated_s = sim.steps() * dt;
-  report.boxes.resize(n);
+  report->steps = sim.steps();
+  report->simulated_s = sim.steps() * dt;
+  report->boxes.resize(n);
   for (int i = 0; i < n; ++i) {
-    BoxMotion& m = report.boxes[i];
+    BoxMotion& m = report->boxes[i];
     m.index = in.report_index[i];
-    m.id = scene.bodies[i].id;
+    m.id = in.scene.bodies[i].id;
     m.displacement_mm = sim.max_disp_mm(i);
     m.rotation_deg = sim.max_rot_deg(i);
     m.moved = sim.moved(i);
     m.fell = sim.Fell(i);
   }
-  std::sort(report.boxes.begin(), report.boxes.end(),
+  std::sort(report->boxes.begin(), report->boxes.end(),
             [](const BoxMotion& a, const BoxMotion& b) { return a.index < b.index; });
   if (stopped) {  // during the build or the final settle
-    report.verdict = Verdict::kNotRun;
-    report.stopped = stop_reason();
+    report->verdict = Verdict::kNotRun;
+    const StopReason r = stop.Poll();  // a stop seen earlier is a cancel when it no longer says
+    report->stopped = r == StopReason::kNone ? StopReason::kCancelled : r;
+    return std::nullopt;
+  }
+  report->verdict = (blown_up || report->first_moved_index >= 0) ? Verdict::kUnstable
+                                                                 : Verdict::kStable;
+  if (!p.transport_test || report->verdict != Verdict::kStable) return std::nullopt;
+  return sim.Save();
+}
+
+absl::StatusOr<StabilityReport> Run(const Input& in, const ReplayParams& params,
+                                    StopToken stop) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  RETURN_IF_ERROR(ValidateParams(params));
+  std::vector<std::vector<int>> supporters;
+  RETURN_IF_ERROR(PreCheck(in, params, &supporters));
+  ReplayParams p = params;
+  if (LargestLoadRatio(in.scene, supporters) > p.heavy_load_ratio) {
+    p.solver_iterations = std::max(p.solver_iterations, p.heavy_load_solver_iterations);
+    if (p.time_step_s == 0)
+      p.time_step_s = std::min(AutoTimeStep(in.scene, p), p.heavy_load_time_step_s);
+  }
+
+  const Scene& scene = in.scene;
+  const double dt = AutoTimeStep(scene, p);
+  StabilityReport report;
+  report.max_displacement_mm = p.max_displacement_mm;
+  report.max_rotation_deg = p.max_rotation_deg;
+  report.time_step_s = dt;
+  report.solver_iterations = p.solver_iterations;
+  auto wall = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  if (!scene.bodies.empty()) {
+    int64_t lo = scene.bodies[0].box.z, hi = scene.bodies[0].box.max_z();
+    for (const SceneBody& b : scene.bodies) {
+      lo = std::min(lo, b.box.z);
+      hi = std::max(hi, b.box.max_z());
+    }
+    report.load_height_mm = static_cast<double>(hi - lo);
+  }
+  // Boxes within 3 mm of one another as planned: who wakes whom (sleeping).
+  const std::vector<std::vector<int>> neighbours = NearNeighbours(scene, kNeighbourGapMm);
+  // The build's world is gone before the transport test's worlds are made
+  // (a few hundred MB at 3000 boxes).
+  const std::optional<Simulation::Snapshot> settled =
+      BuildAndSettle(in, p, dt, supporters, neighbours, stop, &report);
+  if (report.verdict == Verdict::kNotRun || !p.transport_test) {
     report.wall_s = wall();
     return report;
   }
-  report.verdict = (blown_up || report.first_moved_index >= 0) ? Verdict::kUnstable
-                                                               : Verdict::kStable;
 
-  if (p.transport_test) {
-    const PhaseTimer transport_timer(sim.steps(), sim.body_steps());
-    if (report.verdict != Verdict::kStable) {
-      for (const char* d : {"+x", "-x", "+y", "-y"}) {
-        TransportResult t;
-        t.direction = d;
-        t.reason = "not run: the load is UNSTABLE";
-        t.eumos.reason = t.reason;
-        report.transport.push_back(std::move(t));
-      }
-    } else {
-      const Simulation::Snapshot settled = sim.Save();
-      StaticsParams sp;
-      sp.friction = p.friction;
-      sp.support_gap_mm = p.support_gap_mm;
-      const std::vector<DirectionStatics> statics = PredictTransportLevels(scene, sp);
-      const TransportInput t{in, p, dt, settled, neighbours, statics, report.load_height_mm, stop};
-      bool transport_stopped = false;
-      report.transport = RunTransport(t, &transport_stopped);
-      // The build's verdict stands; what the test measured is kept.
-      if (transport_stopped) report.stopped = stop_reason();
+  const PhaseTimer transport_timer(0, 0);
+  if (!settled) {
+    for (const char* d : {"+x", "-x", "+y", "-y"}) {
+      TransportResult t;
+      t.direction = d;
+      t.reason = "not run: the load is UNSTABLE";
+      t.eumos.reason = t.reason;
+      report.transport.push_back(std::move(t));
     }
-    // The directions ran on several threads: wall time of the whole, the
-    // rest summed over the directions.
-    report.transport_time = PhaseTime{};
-    report.transport_time.wall_s =
-        transport_timer.Stop(sim.steps(), sim.body_steps(), dt).wall_s;
-    for (const TransportResult& t : report.transport) {
-      report.transport_time.simulated_s += t.time.simulated_s;
-      report.transport_time.steps += t.time.steps;
-      report.transport_time.body_steps += t.time.body_steps;
-      report.transport_time.cpu_s += t.time.cpu_s;
+  } else {
+    StaticsParams sp;
+    sp.friction = p.friction;
+    sp.support_gap_mm = p.support_gap_mm;
+    const std::vector<DirectionStatics> statics = PredictTransportLevels(scene, sp);
+    const TransportInput t{in, p, dt, *settled, neighbours, statics, report.load_height_mm, stop};
+    bool transport_stopped = false;
+    report.transport = RunTransport(t, &transport_stopped);
+    // The build's verdict stands; what the test measured is kept.
+    if (transport_stopped) {
+      const StopReason r = stop.Poll();
+      report.stopped = r == StopReason::kNone ? StopReason::kCancelled : r;
     }
-    report.transport_simulated_s = report.transport_time.simulated_s;
   }
+  // The directions ran on several threads: wall time of the whole, the rest
+  // summed over the directions.
+  report.transport_time = PhaseTime{};
+  report.transport_time.wall_s = transport_timer.Stop(0, 0, dt).wall_s;
+  for (const TransportResult& t : report.transport) {
+    report.transport_time.simulated_s += t.time.simulated_s;
+    report.transport_time.steps += t.time.steps;
+    report.transport_time.body_steps += t.time.body_steps;
+    report.transport_time.cpu_s += t.time.cpu_s;
+  }
+  report.transport_simulated_s = report.transport_time.simulated_s;
   report.wall_s = wall();
   return report;
 }

@@ -249,7 +249,9 @@ struct TransportResult {
   // Rigid statics' prediction (physics/statics.h) and what gives it.
   double predicted_g = 0;
   std::string predicted_by;
-  int levels_simulated = 0;  // level tests run (the EUMOS test included)
+  // Levels simulated (every level of every test, the EUMOS test's included;
+  // as many as on_transport_level calls).
+  int levels_simulated = 0;
   EumosVerdict eumos;
   PhaseTime time;           // the whole direction
   PhaseTime settle_time;    // of which settles before the acceleration rose

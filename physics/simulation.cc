@@ -11,9 +11,8 @@ std::vector<std::vector<int>> NearNeighbours(const Scene& scene, double gap_mm) 
   const int n = static_cast<int>(scene.bodies.size());
   std::vector<int> by_x(n);
   std::iota(by_x.begin(), by_x.end(), 0);
-  std::stable_sort(by_x.begin(), by_x.end(), [&](int a, int b) {
-    return scene.bodies[a].box.x < scene.bodies[b].box.x;
-  });
+  std::stable_sort(by_x.begin(), by_x.end(),
+                   [&](int a, int b) { return scene.bodies[a].box.x < scene.bodies[b].box.x; });
   auto near = [gap_mm](int64_t lo_a, int64_t hi_a, int64_t lo_b, int64_t hi_b) {
     return lo_b <= hi_a + gap_mm && lo_a <= hi_b + gap_mm;
   };
@@ -153,8 +152,8 @@ void Simulation::Load(const Snapshot& snapshot) {
 
 double Simulation::HorizontalMm(int i) const {
   if (!added(i) || gone_[i]) return 0;
-  const btVector3 d = world_.body(handle_[i]).getWorldTransform().getOrigin() -
-                      reference_[i].getOrigin();
+  const btVector3 d =
+      world_.body(handle_[i]).getWorldTransform().getOrigin() - reference_[i].getOrigin();
   return std::hypot(double(d.x()), double(d.y())) / kMmToM;
 }
 
@@ -219,16 +218,15 @@ SettleOutcome Simulation::Settle(const SettleSpec& spec) {
           RotationAngle(window_pose_[i].getRotation().inverse() * t.getRotation()) * kRadToDeg;
       const bool went_farther = max_disp_mm_[i] - window_disp_mm_[i] > max_window_mm ||
                                 max_rot_deg_[i] - window_rot_deg_[i] > max_window_deg;
-      moving_[i] = (mm > max_window_mm || deg > max_window_deg) &&
-                   (!spec.jitter_is_rest || went_farther);
+      moving_[i] =
+          (mm > max_window_mm || deg > max_window_deg) && (!spec.jitter_is_rest || went_farther);
       // Windows in a row at rest, not speeding up (a box that has just begun
       // to tip from rest moves less than the rest speeds for a while, but a
       // little more each window), while the gravity stays as it is.
       const double motion = std::max(mm / max_window_mm, deg / max_window_deg);
       const bool speeding_up = motion > last_motion_[i];
       last_motion_[i] = motion;
-      rest_windows_[i] =
-          moving_[i] || speeding_up || spec.gravity_at ? 0 : rest_windows_[i] + 1;
+      rest_windows_[i] = moving_[i] || speeding_up || spec.gravity_at ? 0 : rest_windows_[i] + 1;
       at_rest = at_rest && !moving_[i];
       StartWindow(i, t);
     }
@@ -318,9 +316,9 @@ void Simulation::RefreshActive() {
 
 std::string MoverText(const Simulation& sim, const Input& in, int i, const ReplayParams& p,
                       const char* from) {
-  return absl::StrFormat("%s moved %.1f mm / %.2f deg from %s (limits %g mm / %g deg)",
-                         in.Name(i), sim.max_disp_mm(i), sim.max_rot_deg(i), from,
-                         p.max_displacement_mm, p.max_rotation_deg);
+  return absl::StrFormat("%s moved %.1f mm / %.2f deg from %s (limits %g mm / %g deg)", in.Name(i),
+                         sim.max_disp_mm(i), sim.max_rot_deg(i), from, p.max_displacement_mm,
+                         p.max_rotation_deg);
 }
 
 }  // namespace palletplan::physics::internal

@@ -76,13 +76,13 @@ std::vector<std::vector<int>> NearNeighbours(const Scene& scene, double gap_mm);
 
 // What a settle ended with.
 struct SettleOutcome {
-  bool stopped = false;      // stop token fired
-  bool blown_up = false;     // NaN transform or runaway velocity
+  bool stopped = false;   // stop token fired
+  bool blown_up = false;  // NaN transform or runaway velocity
   std::string blowup_reason;
-  int first_mover = -1;      // body that passed a threshold in this settle
+  int first_mover = -1;       // body that passed a threshold in this settle
   int first_mover_step = -1;  // the run's step count when it did
-  bool at_rest = false;      // ended because everything was at rest
-  int past_horizontal = -1;  // body past SettleSpec::end_above_horizontal_mm
+  bool at_rest = false;       // ended because everything was at rest
+  int past_horizontal = -1;   // body past SettleSpec::end_above_horizontal_mm
 };
 
 // How a settle runs: at least min_steps and at most max_steps steps. Rest is
@@ -200,7 +200,7 @@ class Simulation {
   std::vector<int> handle_;
   std::vector<bool> gone_;
   std::vector<bool> moving_;
-  std::vector<int> rest_windows_;  // windows in a row at rest, not speeding up
+  std::vector<int> rest_windows_;    // windows in a row at rest, not speeding up
   std::vector<double> last_motion_;  // last window's motion / the rest motion
   std::vector<btTransform> reference_;
   std::vector<btTransform> window_pose_;  // pose at the start of the rest window

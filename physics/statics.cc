@@ -11,7 +11,7 @@ namespace palletplan::physics {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr int kMaxRow = 16;  // boxes followed along a leaning row
+constexpr int kMaxRow = 16;        // boxes followed along a leaning row
 constexpr double kMaxLevel = 100;  // g: above this a row counts as never tipping
 
 // A contact rectangle (mm, the planner's frame) between a box and one of its
@@ -26,8 +26,9 @@ bool Carries(const Box& under, const Box& box, double gap_mm) {
 }
 
 Rect Overlap(const Box& a, const Box& b) {
-  return Rect{static_cast<double>(std::max(a.x, b.x)), static_cast<double>(std::min(a.max_x(), b.max_x())),
-              static_cast<double>(std::max(a.y, b.y)), static_cast<double>(std::min(a.max_y(), b.max_y()))};
+  return Rect{
+      static_cast<double>(std::max(a.x, b.x)), static_cast<double>(std::min(a.max_x(), b.max_x())),
+      static_cast<double>(std::max(a.y, b.y)), static_cast<double>(std::min(a.max_y(), b.max_y()))};
 }
 
 // A tower's mass (kg) and centre of mass (mm).
@@ -38,8 +39,8 @@ struct Load {
 // A direction: coordinate u along the push (downhill = larger u).
 struct Dir {
   const char* name;
-  int axis;   // 0 = x, 1 = y
-  int sign;   // +1, -1
+  int axis;  // 0 = x, 1 = y
+  int sign;  // +1, -1
   double U(double x, double y) const { return sign * (axis == 0 ? x : y); }
   // Largest u of a rectangle (its downhill edge).
   double Edge(const Rect& r) const {
@@ -121,14 +122,14 @@ std::vector<DirectionStatics> PredictTransportLevels(const Scene& scene,
     std::vector<int64_t> best(n, 0);
     for (int i = 0; i < n; ++i) {
       const Box& a = scene.bodies[i].box;
-      const double a_hi = d.sign > 0 ? (d.axis == 0 ? a.max_x() : a.max_y())
-                                     : -(d.axis == 0 ? a.x : a.y);
+      const double a_hi =
+          d.sign > 0 ? (d.axis == 0 ? a.max_x() : a.max_y()) : -(d.axis == 0 ? a.x : a.y);
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const Box& c = scene.bodies[j].box;
         if (std::abs(c.z - a.z) > params.support_gap_mm) continue;
-        const double c_lo = d.sign > 0 ? (d.axis == 0 ? c.x : c.y)
-                                       : -(d.axis == 0 ? c.max_x() : c.max_y());
+        const double c_lo =
+            d.sign > 0 ? (d.axis == 0 ? c.x : c.y) : -(d.axis == 0 ? c.max_x() : c.max_y());
         if (c_lo < a_hi - 1e-9 || c_lo - a_hi > params.lean_gap_mm) continue;
         const int64_t across = d.axis == 0 ? OverlapLength(a.y, a.max_y(), c.y, c.max_y())
                                            : OverlapLength(a.x, a.max_x(), c.x, c.max_x());
@@ -147,9 +148,9 @@ std::vector<DirectionStatics> PredictTransportLevels(const Scene& scene,
       for (size_t k = 0; k < row.size(); ++k) {
         const int b = row[k];
         const double base = scene.bodies[b].box.z;
-        const double moment = load[b].mass * (a * (load[b].z - base) -
-                                              (edge[b] - d.U(load[b].x, load[b].y))) +
-                              push * (push_z - base);
+        const double moment =
+            load[b].mass * (a * (load[b].z - base) - (edge[b] - d.U(load[b].x, load[b].y))) +
+            push * (push_z - base);
         if (moment <= 0) return true;  // it stands: nothing further down is pushed
         if (k + 1 == row.size()) return false;
         const int c = row[k + 1];

@@ -34,11 +34,11 @@
 namespace palletplan::physics {
 
 struct DirectionStatics {
-  std::string direction;   // "+x", "-x", "+y", "-y"
-  double tip_g = 0;        // lowest level at which a box tips (+inf: none)
-  int tip_box = -1;        // that box (index in the scene's bodies / plan placements)
-  double slide_g = 0;      // lowest level at which a box slides (= friction)
-  double level_g = 0;      // min(tip_g, slide_g): what the load should hold
+  std::string direction;  // "+x", "-x", "+y", "-y"
+  double tip_g = 0;       // lowest level at which a box tips (+inf: none)
+  int tip_box = -1;       // that box (index in the scene's bodies / plan placements)
+  double slide_g = 0;     // lowest level at which a box slides (= friction)
+  double level_g = 0;     // min(tip_g, slide_g): what the load should hold
 };
 
 struct StaticsParams {

@@ -73,10 +73,10 @@ struct TrialSpec {
 
 struct TrialResult {
   enum class End { kHeld, kLost, kBlownUp, kStopped } end = End::kHeld;
-  int levels_held = 0;      // of spec.levels, in order
-  std::string why;          // the first mover (or blow-up) and where
-  int first_mover = -1;     // also when end_on_move is off
-  double elastic_mm = 0;    // largest horizontal displacement during the test
+  int levels_held = 0;    // of spec.levels, in order
+  std::string why;        // the first mover (or blow-up) and where
+  int first_mover = -1;   // also when end_on_move is off
+  double elastic_mm = 0;  // largest horizontal displacement during the test
   int elastic_box = -1;
   bool past_elastic = false;
   bool released = false;
@@ -110,12 +110,11 @@ class DirectionRunner {
   const Direction d_;
   Progress* progress_;
   PhaseTime time_, settle_time_;
-  int trials_ = 0;
+  int levels_ = 0;
   bool stopped_ = false;
 };
 
 TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
-  ++trials_;
   TrialResult r;
   Simulation sim(t_.in, p_, t_.dt, t_.stop, &t_.neighbours);
   const PhaseTimer timer(0, 0);
@@ -157,7 +156,8 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
   if (p_.transport_settle_s > 0) {
     const PhaseTimer settle_timer(sim.steps(), sim.body_steps());
     SettleSpec s;
-    s.min_steps = std::min(StepsFor(p_.final_settle_min_s, dt), StepsFor(p_.transport_settle_s, dt));
+    s.min_steps =
+        std::min(StepsFor(p_.final_settle_min_s, dt), StepsFor(p_.transport_settle_s, dt));
     s.max_steps = StepsFor(p_.transport_settle_s, dt);
     s.rest_steps = p_.rest_steps;
     s.end_on_move = true;
@@ -174,6 +174,9 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
   double previous = 0;
   for (double level : spec.levels) {
     progress_->Level(d_.name, level);
+    ++levels_;
+    // A sleeping box would not feel the new level.
+    sim.WakeAll();
     if (ramp_steps > 0) {
       SettleSpec ramp;
       ramp.min_steps = ramp.max_steps = ramp_steps;
@@ -183,8 +186,7 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
       ramp.gravity_at = [&, previous, level](int s) {
         return Gravity(previous + (level - previous) * (s + 1) / ramp_steps);
       };
-      const TrialResult::End end =
-          ended(sim.Settle(ramp), absl::StrFormat("at %g g", level), from);
+      const TrialResult::End end = ended(sim.Settle(ramp), absl::StrFormat("at %g g", level), from);
       if (end != TrialResult::End::kHeld) {
         elastic();
         return finish(end);
@@ -282,8 +284,9 @@ void DirectionRunner::Eumos(TransportResult* r, std::map<int, bool>* known,
   } else if (tr.fell) {
     e.reason = "a box fell";
   } else if (tr.permanent_mm > e.permanent_limit_mm) {
-    e.reason = absl::StrFormat("%s ended %.0f mm from its place, over the permanent limit of %.0f mm",
-                               t_.in.Name(tr.permanent_box), tr.permanent_mm, e.permanent_limit_mm);
+    e.reason =
+        absl::StrFormat("%s ended %.0f mm from its place, over the permanent limit of %.0f mm",
+                        t_.in.Name(tr.permanent_box), tr.permanent_mm, e.permanent_limit_mm);
   } else {
     e.passed = true;
   }
@@ -313,78 +316,90 @@ TransportResult DirectionRunner::Run() {
   for (int k = 1; k <= steps; ++k) grid.push_back(k * p_.transport_step_g);
   if (grid.empty() || grid.back() < p_.transport_max_g - 1e-9) grid.push_back(p_.transport_max_g);
   const int K = static_cast<int>(grid.size());
-  std::map<int, bool> known;              // grid index -> held
-  std::map<int, std::string> lost_why;    // grid index -> first mover
+  std::map<int, bool> known;            // grid index -> held
+  std::map<int, std::string> lost_why;  // grid index -> first mover
   r.reason = absl::StrFormat("held the maximum, %g g", p_.transport_max_g);
 
-  if (p_.transport_search == ReplayParams::TransportSearch::kRamp) {
+  Eumos(&r, &known, &lost_why, grid);
+  // The grid index at or just below the prediction.
+  int predicted = K;
+  for (int k = 1; k <= K; ++k) {
+    if (grid[k - 1] > st.level_g + 1e-9) {
+      predicted = k - 1;
+      break;
+    }
+  }
+  // The largest index held (lo) and the smallest lost above it (hi).
+  auto bounds = [&](int* lo, int* hi) {
+    *lo = 0;
+    *hi = K + 1;
+    for (const auto& [k, held] : known) {
+      if (held) *lo = std::max(*lo, k);
+    }
+    for (const auto& [k, held] : known) {
+      if (!held && k > *lo) *hi = std::min(*hi, k);
+    }
+  };
+  // Levels first..K one after the other in one world: each one held goes
+  // into `known`, so does the one lost.
+  auto ramp = [&](int first) {
     TrialSpec spec;
-    spec.levels = grid;
+    for (int k = first; k <= K; ++k) spec.levels.push_back(grid[k - 1]);
     spec.min_hold_s = p_.transport_min_hold_s;
     spec.max_hold_s = p_.transport_hold_s;
     const TrialResult tr = Trial(spec);
-    r.held_g = tr.levels_held > 0 ? grid[tr.levels_held - 1] : 0;
-    r.eumos.reason = "not run: the ramp search (kRamp) does not test it";
+    for (int k = first; k < first + tr.levels_held; ++k) known[k] = true;
     if (tr.end == TrialResult::End::kStopped) {
       stopped_ = true;
-      r.reason = absl::StrFormat("stopped at %g g, before the level was held",
-                                 grid[std::min(tr.levels_held, K - 1)]);
     } else if (tr.end != TrialResult::End::kHeld) {
-      r.reason = tr.why;
+      known[first + tr.levels_held] = false;
+      lost_why[first + tr.levels_held] = tr.why;
     }
-  } else {
-    Eumos(&r, &known, &lost_why, grid);
-    // Bisection between the largest index held (lo) and the smallest lost
-    // (hi), starting from the prediction and its neighbour.
-    auto bounds = [&](int* lo, int* hi) {
-      *lo = 0;
-      *hi = K + 1;
-      for (const auto& [k, held] : known) {
-        if (held) *lo = std::max(*lo, k);
-      }
-      for (const auto& [k, held] : known) {
-        if (!held && k > *lo) *hi = std::min(*hi, k);
-      }
-    };
-    auto test = [&](int k) {
-      TrialSpec spec;
-      spec.levels = {grid[k - 1]};
-      spec.min_hold_s = p_.transport_min_hold_s;
-      spec.max_hold_s = p_.transport_hold_s;
-      const TrialResult tr = Trial(spec);
-      if (tr.end == TrialResult::End::kStopped) {
-        stopped_ = true;
-        return;
-      }
-      known[k] = tr.end == TrialResult::End::kHeld;
-      if (!known[k]) lost_why[k] = tr.why;
-    };
-    int start = K;
-    for (int k = 1; k <= K; ++k) {
-      if (grid[k - 1] > st.level_g + 1e-9) {
-        start = k - 1;
-        break;
-      }
+    return tr.levels_held;
+  };
+  // One level on its own.
+  auto test = [&](int k) {
+    TrialSpec spec;
+    spec.levels = {grid[k - 1]};
+    spec.min_hold_s = p_.transport_min_hold_s;
+    spec.max_hold_s = p_.transport_hold_s;
+    const TrialResult tr = Trial(spec);
+    if (tr.end == TrialResult::End::kStopped) {
+      stopped_ = true;
+      return;
     }
-    start = std::clamp(start, 1, K);
-    int lo, hi;
-    bounds(&lo, &hi);
-    if (!stopped_ && start > lo && start < hi) test(start);
-    bounds(&lo, &hi);
-    if (!stopped_ && hi - lo > 1) {
-      // The neighbour on the side the first test points to.
-      const int k = known.count(start) && !known[start] ? start - 1 : start + 1;
-      if (k > lo && k < hi) test(k);
-    }
-    for (bounds(&lo, &hi); !stopped_ && hi - lo > 1; bounds(&lo, &hi)) test((lo + hi) / 2);
-    r.held_g = lo > 0 ? grid[lo - 1] : 0;
-    if (stopped_) {
-      r.reason = absl::StrFormat("stopped before the search ended; held %g g so far", r.held_g);
-    } else if (hi <= K) {
-      r.reason = lost_why[hi];
+    known[k] = tr.end == TrialResult::End::kHeld;
+    if (!known[k]) lost_why[k] = tr.why;
+  };
+  int lo, hi;
+  switch (p_.transport_search) {
+    case ReplayParams::TransportSearch::kRamp:
+      known.clear();  // the ramp alone decides
+      lost_why.clear();
+      if (!stopped_) ramp(1);
+      break;
+    case ReplayParams::TransportSearch::kPredicted: {
+      const int start = std::clamp(predicted, 1, K);
+      bounds(&lo, &hi);
+      if (!stopped_ && start > lo && start < hi) test(start);
+      bounds(&lo, &hi);
+      if (!stopped_ && hi - lo > 1) {
+        // The neighbour on the side the first test points to.
+        const int k = known.count(start) && !known[start] ? start - 1 : start + 1;
+        if (k > lo && k < hi) test(k);
+      }
+      for (bounds(&lo, &hi); !stopped_ && hi - lo > 1; bounds(&lo, &hi)) test((lo + hi) / 2);
+      break;
     }
   }
-  r.levels_simulated = trials_;
+  bounds(&lo, &hi);
+  r.held_g = lo > 0 ? grid[lo - 1] : 0;
+  if (stopped_) {
+    r.reason = absl::StrFormat("stopped before the search ended; held %g g so far", r.held_g);
+  } else if (hi <= K) {
+    r.reason = lost_why[hi];
+  }
+  r.levels_simulated = levels_;
   r.time = time_;
   r.settle_time = settle_time_;
   progress_->Done(d_.name);

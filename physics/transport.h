@@ -16,7 +16,7 @@ struct TransportInput {
   const Input& in;
   const ReplayParams& params;  // as the replay runs it (heavy-load mode applied)
   double dt = 0;
-  const Simulation::Snapshot& settled;  // the world after the final settle
+  const Simulation::Snapshot& settled;              // the world after the final settle
   const std::vector<std::vector<int>>& neighbours;  // NearNeighbours of the scene
   const std::vector<DirectionStatics>& statics;     // PredictTransportLevels, +x -x +y -y
   double load_height_mm = 0;

@@ -22,7 +22,7 @@
 
 namespace palletplan::physics::internal {
 
-inline constexpr double kGravity = 9.81;          // m/s²
+inline constexpr double kGravity = 9.81;  // m/s²
 inline constexpr double kMmToM = 1e-3;
 // Collision margin: at most this, and at most a fifth of the smallest
 // half-extent (Bullet's default 4 cm would round off a 38 mm board).
@@ -46,8 +46,8 @@ inline bool Finite(const btVector3& v) {
 
 // Angle (radians) of a rotation given as a unit quaternion.
 inline double RotationAngle(const btQuaternion& q) {
-  const double xyz = std::sqrt(double(q.x()) * q.x() + double(q.y()) * q.y() +
-                               double(q.z()) * q.z());
+  const double xyz =
+      std::sqrt(double(q.x()) * q.x() + double(q.y()) * q.y() + double(q.z()) * q.z());
   return 2.0 * std::atan2(xyz, std::fabs(double(q.w())));
 }
 

@@ -228,7 +228,8 @@ Plan Brick72() {
     for (int j = 0; j < 4; ++j) {
       const int64_t y = j * 200;
       if (layer % 2 == 0) {
-        for (int i = 0; i < 4; ++i) v.push_back(P(seq++, "A", Box{i * 300, y, z, 300, 200, 200}, 9));
+        for (int i = 0; i < 4; ++i)
+          v.push_back(P(seq++, "A", Box{i * 300, y, z, 300, 200, 200}, 9));
         continue;
       }
       v.push_back(P(seq++, "H", Box{0, y, z, 150, 200, 200}, 4.5));
