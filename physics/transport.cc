@@ -215,6 +215,7 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
     SettleSpec down;
     down.min_steps = down.max_steps = ramp_steps;
     down.rest_steps = p_.rest_steps;
+    down.end_above_horizontal_mm = spec.elastic_limit_mm;
     down.gravity_at = [&, previous](int s) {
       return Gravity(previous * (1.0 - static_cast<double>(s + 1) / ramp_steps));
     };
@@ -227,9 +228,15 @@ TrialResult DirectionRunner::Trial(const TrialSpec& spec) {
       rest.rest_steps = p_.rest_steps;
       rest.jitter_is_rest = p_.jitter_is_rest;
       rest.sleep_after_windows = p_.transport_sleep_windows;
+      rest.end_above_horizontal_mm = spec.elastic_limit_mm;
       o = sim.Settle(rest);
     }
     if (o.stopped) return finish(TrialResult::End::kStopped);
+    if (o.past_horizontal >= 0) {  // past the elastic limit while it came to rest
+      r.past_elastic = true;
+      elastic();
+      return finish(TrialResult::End::kLost);
+    }
     if (o.blown_up) {
       r.why = "after the acceleration: " + o.blowup_reason;
       return finish(TrialResult::End::kBlownUp);
