@@ -1,16 +1,23 @@
 // Physics verification: replay a plan in a fresh headless Bullet world, the
 // way a robot builds it, and judge it by what the simulation measures.
 //
-// Contract: one world per call, created and torn down inside the call; fixed
-// time step; deterministic (same input -> bit-identical report).
+// Contract: the worlds of a call (the build's, then one per level
+// of the transport test) are created and torn down inside the call; fixed
+// time step; deterministic (same input -> bit-identical report, times aside,
+// whatever the number of threads).
 // Bullet never appears in this header: callers see plain structs.
 //
 // Thread safety: Replay() is reentrant; concurrent calls share no state of
 // their own (Bullet keeps a few global statistics counters, e.g. gNumManifold,
 // that concurrent worlds update without locks; they do not affect results).
+// A call runs the transport test's directions on up to
+// ReplayParams::transport_threads threads of its own, joined before it
+// returns.
 //
-// Cost: see docs/BENCHMARKS.md ("Physics replay"); the transport test costs
-// several times the final settle (four directions, every box dynamic).
+// Cost: see docs/BENCHMARKS.md ("Physics replay", "Verification at scale"):
+// the transport test costs several times the build replay (every box
+// simulated through each level's ramp), the final settle dominates in
+// heavy-load mode.
 #pragma once
 
 #include <cstdint>
