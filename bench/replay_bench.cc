@@ -38,6 +38,7 @@
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -206,53 +207,50 @@ int main(int argc, char** argv) {
   params.transport_test = false;
   std::vector<std::string> files;
   std::string only;  // run only the generated cases whose name contains this
+  using Params = physics::ReplayParams;
+  // Options with a value: flag -> what it sets.
+  const std::map<std::string, std::function<void(const char*)>> valued = {
+      {"--reps", [&](const char* v) { reps = std::max(1, std::atoi(v)); }},
+      {"--only", [&](const char* v) { only = v; }},
+      {"--depth", [&](const char* v) { params.settle_support_depth = std::atoi(v); }},
+      {"--iterations",
+       [&](const char* v) {
+         params.solver_iterations = std::max(1, std::atoi(v));
+         params.heavy_load_solver_iterations = params.solver_iterations;
+       }},
+      {"--heavy-ratio", [&](const char* v) { params.heavy_load_ratio = std::atof(v); }},
+      {"--heavy-iterations",
+       [&](const char* v) { params.heavy_load_solver_iterations = std::atoi(v); }},
+      {"--heavy-step", [&](const char* v) { params.heavy_load_time_step_s = std::atof(v); }},
+      {"--search",
+       [&](const char* v) {
+         params.transport_search = std::string(v) == "ramp" ? Params::TransportSearch::kRamp
+                                                            : Params::TransportSearch::kPredicted;
+       }},
+      {"--hold", [&](const char* v) { params.transport_hold_s = std::atof(v); }},
+      {"--min-hold", [&](const char* v) { params.transport_min_hold_s = std::atof(v); }},
+      {"--ramp", [&](const char* v) { params.transport_ramp_s = std::atof(v); }},
+      {"--threads", [&](const char* v) { params.transport_threads = std::atoi(v); }},
+      {"--sleep", [&](const char* v) { params.transport_sleep_windows = std::atoi(v); }},
+      {"--final-sleep", [&](const char* v) { params.final_settle_sleep_windows = std::atoi(v); }},
+      {"--pre-settle", [&](const char* v) { params.transport_settle_s = std::atof(v); }},
+      {"--level", [&](const char* v) { params.transport_level_g = std::atof(v); }},
+  };
+  // Flags.
+  const std::map<std::string, std::function<void()>> flags = {
+      {"--transport", [&] { params.transport_test = true; }},
+      {"--en12195", [&] { params.transport_preset = Params::TransportPreset::kEn12195; }},
+      {"--transport-jitter", [&] { params.transport_jitter_is_rest = true; }},
+      {"--no-transport-jitter", [&] { params.transport_jitter_is_rest = false; }},
+      {"--full", [&] { params.freeze_settled = false; }},
+      {"--speeds-only", [&] { params.jitter_is_rest = false; }},
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--reps" && i + 1 < argc) {
-      reps = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--transport") {
-      params.transport_test = true;
-    } else if (a == "--only" && i + 1 < argc) {
-      only = argv[++i];
-    } else if (a == "--depth" && i + 1 < argc) {
-      params.settle_support_depth = std::atoi(argv[++i]);
-    } else if (a == "--iterations" && i + 1 < argc) {
-      params.solver_iterations = std::max(1, std::atoi(argv[++i]));
-      params.heavy_load_solver_iterations = params.solver_iterations;
-    } else if (a == "--heavy-ratio" && i + 1 < argc) {
-      params.heavy_load_ratio = std::atof(argv[++i]);
-    } else if (a == "--heavy-iterations" && i + 1 < argc) {
-      params.heavy_load_solver_iterations = std::atoi(argv[++i]);
-    } else if (a == "--heavy-step" && i + 1 < argc) {
-      params.heavy_load_time_step_s = std::atof(argv[++i]);
-    } else if (a == "--search" && i + 1 < argc) {
-      const std::string v = argv[++i];
-      params.transport_search = v == "ramp" ? physics::ReplayParams::TransportSearch::kRamp
-                                            : physics::ReplayParams::TransportSearch::kPredicted;
-    } else if (a == "--hold" && i + 1 < argc) {
-      params.transport_hold_s = std::atof(argv[++i]);
-    } else if (a == "--min-hold" && i + 1 < argc) {
-      params.transport_min_hold_s = std::atof(argv[++i]);
-    } else if (a == "--ramp" && i + 1 < argc) {
-      params.transport_ramp_s = std::atof(argv[++i]);
-    } else if (a == "--threads" && i + 1 < argc) {
-      params.transport_threads = std::atoi(argv[++i]);
-    } else if (a == "--sleep" && i + 1 < argc) {
-      params.transport_sleep_windows = std::atoi(argv[++i]);
-    } else if (a == "--final-sleep" && i + 1 < argc) {
-      params.final_settle_sleep_windows = std::atoi(argv[++i]);
-    } else if (a == "--pre-settle" && i + 1 < argc) {
-      params.transport_settle_s = std::atof(argv[++i]);
-    } else if (a == "--level" && i + 1 < argc) {
-      params.transport_level_g = std::atof(argv[++i]);
-    } else if (a == "--en12195") {
-      params.transport_preset = physics::ReplayParams::TransportPreset::kEn12195;
-    } else if (a == "--transport-jitter" || a == "--no-transport-jitter") {
-      params.transport_jitter_is_rest = a == "--transport-jitter";
-    } else if (a == "--full") {
-      params.freeze_settled = false;
-    } else if (a == "--speeds-only") {
-      params.jitter_is_rest = false;
+    if (auto v = valued.find(a); v != valued.end() && i + 1 < argc) {
+      v->second(argv[++i]);
+    } else if (auto f = flags.find(a); f != flags.end()) {
+      f->second();
     } else if (a == "-h" || a == "--help") {
       std::printf("usage: replay_bench [options] [--only NAME] [PLAN.json ORDER.json]...\n"
                   "(options: the comment at the top of bench/replay_bench.cc)\n");

@@ -187,9 +187,10 @@ struct ReplayParams {
   // from those threads, one at a time (never concurrently), in an order
   // that may change from run to run. Must be cheap.
   std::function<void(const std::string& direction, double level_g)> on_transport_level;
-  // Called once per direction when its test has ended, with the direction
-  // and how many directions have ended so far (1 ... 4). Same threads and
-  // rules as on_transport_level.
+  // Called once per direction when its test has ended (not for a direction a
+  // stop kept from starting), with the direction and how many directions
+  // have ended so far (1 ... 4). Same threads and rules as
+  // on_transport_level.
   std::function<void(const std::string& direction, int directions_done)> on_transport_direction;
 };
 

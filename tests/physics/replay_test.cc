@@ -11,27 +11,10 @@
 #include <vector>
 
 #include "gtest/gtest.h"
+#include "test_plans.h"
 
 namespace palletplan::physics {
 namespace {
-
-Placement P(int seq, const std::string& sku, Box box, double kg) {
-  Placement p;
-  p.seq = seq;
-  p.sku = sku;
-  p.box = box;
-  p.weight_g = static_cast<int64_t>(kg * 1000);
-  return p;
-}
-
-Plan MakePlan(std::vector<Placement> placements, int64_t length = 1200, int64_t width = 800,
-              int64_t height = 3000) {
-  Plan plan;
-  plan.order_id = "test";
-  plan.pallet = Pallet{length, width, height, 0};
-  plan.placements = std::move(placements);
-  return plan;
-}
 
 ReplayParams NoTransport(bool freeze = true) {
   ReplayParams p;

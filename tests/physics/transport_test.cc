@@ -14,26 +14,10 @@
 #include "gtest/gtest.h"
 #include "physics/replay.h"
 #include "physics/statics.h"
+#include "test_plans.h"
 
 namespace palletplan::physics {
 namespace {
-
-Placement P(int seq, const std::string& sku, Box box, double kg) {
-  Placement p;
-  p.seq = seq;
-  p.sku = sku;
-  p.box = box;
-  p.weight_g = static_cast<int64_t>(kg * 1000);
-  return p;
-}
-
-Plan MakePlan(std::vector<Placement> placements) {
-  Plan plan;
-  plan.order_id = "test";
-  plan.pallet = Pallet{1200, 800, 3000, 0};
-  plan.placements = std::move(placements);
-  return plan;
-}
 
 const DirectionStatics& Of(const std::vector<DirectionStatics>& s, const std::string& d) {
   for (const DirectionStatics& x : s)
