@@ -23,8 +23,11 @@ std::string What(const OptionSpec<P>& o) {
   if (o.kind == OptionKind::kEnum) {
     s += ":";
     for (size_t i = 0; i < o.choices.size(); ++i)
-      s += std::string(i ? ";" : "") + " `" + o.choices[i].proto_name + "` (`" +
-           o.choices[i].flag + "`) " + o.choices[i].help;
+      s += std::string(i ? ";" : "") +
+           (*o.choices[i].proto_name ? absl::StrCat(" `", o.choices[i].proto_name, "` (`",
+                                                     o.choices[i].flag, "`) ")
+                                     : absl::StrCat(" `", o.choices[i].flag, "` ")) +
+           o.choices[i].help;
   }
   if (o.zero_is_default && o.kind == OptionKind::kInt) s += "; 0 = the default";
   return s;

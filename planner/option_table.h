@@ -35,7 +35,8 @@ enum class OutOfRange { kReject, kClip };
 // One value of an enum option.
 struct OptionChoice {
   const char* flag;        // CLI spelling, e.g. "per-map" (any case, `_` for `-`)
-  const char* proto_name;  // the proto enum value, e.g. "LOCAL_CANDIDATES_PER_MAP"
+  const char* proto_name;  // the proto enum value, e.g. "LOCAL_CANDIDATES_PER_MAP"; "" when
+                           // the option is not in the API
   int value;               // the domain enum's value
   const char* help;        // one phrase, for --help and the docs
 };
@@ -157,7 +158,7 @@ std::string DefaultText(const OptionSpec<P>& o, const P& defaults = P{}) {
     case OptionKind::kBool: return v != 0 ? "true" : "false";
     case OptionKind::kEnum:
       for (const OptionChoice& c : o.choices)
-        if (c.value == static_cast<int>(v)) return c.proto_name;
+        if (c.value == static_cast<int>(v)) return *c.proto_name ? c.proto_name : c.flag;
       return OptionNumber(v);
     default: return OptionNumber(v);
   }
