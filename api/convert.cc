@@ -166,7 +166,21 @@ v1::Verification ToProto(const physics::StabilityReport& r) {
     out->set_direction(t.direction);
     out->set_held_g(t.held_g);
     out->set_reason(t.reason);
+    out->set_predicted_g(t.predicted_g);
+    out->set_predicted_by(t.predicted_by);
+    out->set_levels_simulated(t.levels_simulated);
+    v1::EumosVerdict* e = out->mutable_eumos();
+    e->set_run(t.eumos.run);
+    e->set_level_g(t.eumos.level_g);
+    e->set_passed(t.eumos.passed);
+    e->set_elastic_mm(t.eumos.elastic_mm);
+    e->set_permanent_mm(t.eumos.permanent_mm);
+    e->set_elastic_limit_mm(t.eumos.elastic_limit_mm);
+    e->set_permanent_limit_mm(t.eumos.permanent_limit_mm);
+    e->set_fell(t.eumos.fell);
+    e->set_reason(t.eumos.reason);
   }
+  v.set_load_height_mm(r.load_height_mm);
   v.set_stopped(ToProto(r.stopped));
   v.set_steps(r.steps);
   v.set_time_step_s(r.time_step_s);
@@ -245,8 +259,25 @@ physics::StabilityReport FromProto(const v1::Verification& v) {
     m.fell = b.fell();
   }
   for (const v1::TransportResult& t : v.transport()) {
-    r.transport.push_back({t.direction(), t.held_g(), t.reason()});
+    physics::TransportResult& out = r.transport.emplace_back();
+    out.direction = t.direction();
+    out.held_g = t.held_g();
+    out.reason = t.reason();
+    out.predicted_g = t.predicted_g();
+    out.predicted_by = t.predicted_by();
+    out.levels_simulated = t.levels_simulated();
+    const v1::EumosVerdict& e = t.eumos();
+    out.eumos.run = e.run();
+    out.eumos.level_g = e.level_g();
+    out.eumos.passed = e.passed();
+    out.eumos.elastic_mm = e.elastic_mm();
+    out.eumos.permanent_mm = e.permanent_mm();
+    out.eumos.elastic_limit_mm = e.elastic_limit_mm();
+    out.eumos.permanent_limit_mm = e.permanent_limit_mm();
+    out.eumos.fell = e.fell();
+    out.eumos.reason = e.reason();
   }
+  r.load_height_mm = v.load_height_mm();
   r.stopped = StopReasonFromProto(v.stopped());
   r.steps = v.steps();
   r.time_step_s = v.time_step_s();

@@ -139,8 +139,9 @@ struct ReplayParams {
   // that holds a level is taken to hold every level below it; the EUMOS test
   // counts when its level is on the grid). kRamp: every level from the
   // first, one after the other in one world, each held from where the one
-  // before left the load, measured from the settled pose (the test until
-  // 2026-12-22, in a rebuilt world; 10 levels where kPredicted simulates 2-4).
+  // before left the load, measured from the settled pose (10 levels where
+  // kPredicted simulates 2-4; docs/BENCHMARKS.md, "Verification at scale",
+  // compares the two).
   enum class TransportSearch { kPredicted, kRamp };
   TransportSearch transport_search = TransportSearch::kPredicted;
   // The verdict by EUMOS 40509 in each direction, at transport_level_g (or

@@ -46,6 +46,22 @@ OptionTable<P> MakeTable() {
       Opt<&P::transport_hold_s>("transport_hold_s", "transport-hold",
                                 "longest time each transport level is held")
           .Range(0, 60).LoOpen().Unit("s").Applies(TransportOn),
+      Opt<&P::transport_level_g>("transport_level_g", "transport-level-g",
+                                 "acceleration of each direction's EUMOS 40509 verdict")
+          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn),
+      Opt<&P::transport_preset>("transport_preset", "transport-preset",
+                                "the accelerations of the EUMOS 40509 verdict per direction (+x "
+                                "= forward)")
+          .Choices({{"uniform", "TRANSPORT_PRESET_UNIFORM",
+                     static_cast<int>(P::TransportPreset::kUniform),
+                     "transport_level_g in every direction"},
+                    {"en12195-1", "TRANSPORT_PRESET_EN12195_1",
+                     static_cast<int>(P::TransportPreset::kEn12195),
+                     "EN 12195-1: 0.8 g forward, 0.5 g backward and sideways"}}),
+      Opt<&P::eumos_hold_s>("eumos_hold_s", "eumos-hold",
+                            "time the EUMOS 40509 test holds its level (the standard: at least "
+                            "0.3 s)")
+          .Range(0, 60).Unit("s").Applies(TransportOn),
       // Parameters of the replay that requests do not set.
       Opt<&P::heavy_load_ratio>("heavy_load_ratio", "",
                                 "a box carrying more than this times its own mass switches the "
@@ -111,19 +127,6 @@ OptionTable<P> MakeTable() {
                     {"ramp", "", static_cast<int>(P::TransportSearch::kRamp),
                      "every level in turn, in one world"}})
           .Internal(),
-      Opt<&P::transport_level_g>("transport_level_g", "",
-                                 "acceleration of the EUMOS 40509 verdict in each direction")
-          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn).Internal(),
-      Opt<&P::transport_preset>("transport_preset", "",
-                                "the levels of the EUMOS 40509 verdict per direction")
-          .Choices({{"uniform", "", static_cast<int>(P::TransportPreset::kUniform),
-                     "transport_level_g in every direction"},
-                    {"en12195", "", static_cast<int>(P::TransportPreset::kEn12195),
-                     "EN 12195-1: 0.8 g forward (+x), 0.5 g backward and sideways"}})
-          .Internal(),
-      Opt<&P::eumos_hold_s>("eumos_hold_s", "",
-                            "time the EUMOS 40509 test holds its level (the standard: >= 0.3 s)")
-          .Range(0, 60).Unit("s").Applies(TransportOn).Internal(),
       Opt<&P::eumos_elastic_fraction>("eumos_elastic_fraction", "",
                                       "EUMOS 40509: largest elastic deformation, a fraction of "
                                       "the load height")

@@ -196,6 +196,14 @@ TEST(ConvertOptions, BadRealOptionsNameTheField) {
        "options.local_candidates"},
       {[](v1::PlanOptions* p) { p->set_sweep_choice(static_cast<v1::SweepChoice>(3)); },
        "options.sweep_choice"},
+      {[](v1::PlanOptions* p) { p->mutable_replay()->set_transport_level_g(0); },
+       "options.replay.transport_level_g"},
+      {[](v1::PlanOptions* p) { p->mutable_replay()->set_eumos_hold_s(-0.1); },
+       "options.replay.eumos_hold_s"},
+      {[](v1::PlanOptions* p) {
+         p->mutable_replay()->set_transport_preset(static_cast<v1::TransportPreset>(9));
+       },
+       "options.replay.transport_preset"},
   };
   for (const Case& c : cases) {
     v1::PlanOptions p;
@@ -237,7 +245,10 @@ TEST(ConvertPlan, ToProtoCarriesEveryFieldInFormatsUnits) {
   report.verdict = physics::Verdict::kStable;
   report.max_displacement_mm = 10;
   report.boxes.push_back({1, "A", 0.5, 0.1, false, false});
-  report.transport.push_back({"+x", 0.35, "held"});
+  physics::TransportResult& held = report.transport.emplace_back();
+  held.direction = "+x";
+  held.held_g = 0.35;
+  held.reason = "held";
   VerifiedPlan verified;
   verified.plan = TwoBoxPlan();
   verified.report = report;
@@ -382,6 +393,80 @@ TEST(ConvertPlan, PlacementsAreSortedBySeq) {
   EXPECT_EQ(plan->placements[0].box.x, 400);
   EXPECT_EQ(plan->placements[1].seq, 2);
   EXPECT_EQ(plan->placements[1].box.x, 0);
+}
+
+// The EUMOS 40509 options: the level, the EN 12195-1 preset and the dwell
+// reach the replay; with the transport test off their ranges are not checked.
+TEST(ConvertOptions, EumosOptionsReachTheReplay) {
+  v1::PlanOptions p;
+  p.mutable_replay()->set_transport_level_g(0.3);
+  p.mutable_replay()->set_eumos_hold_s(0.5);
+  p.mutable_replay()->set_transport_preset(v1::TRANSPORT_PRESET_EN12195_1);
+  absl::StatusOr<RequestOptions> o = FromProto(p);
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(o->pipeline.replay.transport_level_g, 0.3);
+  EXPECT_EQ(o->pipeline.replay.eumos_hold_s, 0.5);
+  EXPECT_EQ(o->pipeline.replay.transport_preset, physics::ReplayParams::TransportPreset::kEn12195);
+  EXPECT_EQ(physics::TransportLevelG(o->pipeline.replay, "+x"), 0.8);
+  EXPECT_EQ(physics::TransportLevelG(o->pipeline.replay, "-y"), 0.5);
+
+  p.mutable_replay()->set_transport_preset(v1::TRANSPORT_PRESET_UNIFORM);
+  o = FromProto(p);
+  ASSERT_TRUE(o.ok()) << o.status();
+  EXPECT_EQ(physics::TransportLevelG(o->pipeline.replay, "+x"), 0.3);
+
+  p.mutable_replay()->set_transport_level_g(20);
+  EXPECT_EQ(FromProto(p).status().message(),
+            "options.replay.transport_level_g: must be in (0, 10], got 20");
+  p.mutable_replay()->set_transport_test(false);
+  EXPECT_TRUE(FromProto(p).ok());
+}
+
+TEST(ConvertReport, RoundTripKeepsTheTransportTestAndItsEumosVerdicts) {
+  physics::StabilityReport r;
+  r.verdict = physics::Verdict::kStable;
+  r.load_height_mm = 1250;
+  physics::TransportResult& t = r.transport.emplace_back();
+  t.direction = "-x";
+  t.held_g = 0.45;
+  t.reason = "box 7 'B' moved 12 mm";
+  t.predicted_g = 0.47;
+  t.predicted_by = "box 7 'B' tips";
+  t.levels_simulated = 3;
+  t.eumos.run = true;
+  t.eumos.level_g = 0.5;
+  t.eumos.passed = false;
+  t.eumos.elastic_mm = 140;
+  t.eumos.permanent_mm = -1;
+  t.eumos.elastic_limit_mm = 125;
+  t.eumos.permanent_limit_mm = 62.5;
+  t.eumos.fell = true;
+  t.eumos.reason = "a box fell";
+  const v1::Verification v = ToProto(r);
+  EXPECT_EQ(v.load_height_mm(), 1250);
+  ASSERT_EQ(v.transport_size(), 1);
+  EXPECT_EQ(v.transport(0).predicted_by(), "box 7 'B' tips");
+  EXPECT_EQ(v.transport(0).eumos().elastic_limit_mm(), 125);
+
+  const physics::StabilityReport back = FromProto(v);
+  EXPECT_EQ(back.load_height_mm, 1250);
+  ASSERT_EQ(back.transport.size(), 1u);
+  const physics::TransportResult& b = back.transport[0];
+  EXPECT_EQ(b.direction, "-x");
+  EXPECT_EQ(b.held_g, 0.45);
+  EXPECT_EQ(b.reason, t.reason);
+  EXPECT_EQ(b.predicted_g, 0.47);
+  EXPECT_EQ(b.predicted_by, t.predicted_by);
+  EXPECT_EQ(b.levels_simulated, 3);
+  EXPECT_TRUE(b.eumos.run);
+  EXPECT_EQ(b.eumos.level_g, 0.5);
+  EXPECT_FALSE(b.eumos.passed);
+  EXPECT_EQ(b.eumos.elastic_mm, 140);
+  EXPECT_EQ(b.eumos.permanent_mm, -1);
+  EXPECT_EQ(b.eumos.elastic_limit_mm, 125);
+  EXPECT_EQ(b.eumos.permanent_limit_mm, 62.5);
+  EXPECT_TRUE(b.eumos.fell);
+  EXPECT_EQ(b.eumos.reason, "a box fell");
 }
 
 TEST(ConvertReport, RoundTrip) {

@@ -149,7 +149,10 @@ TEST(OptionTable, AnEmptyRequestKeepsEveryDefault) {
 // every integer option clips it.
 TEST(OptionTable, EveryNumberPastItsRangeIsRefusedByNameOrClipped) {
   for (const auto& row : physics::ReplayOptions()) {
-    if (!row.in_api || row.kind == OptionKind::kBool || row.dynamic_hi) continue;
+    // Enums have no range (an unknown value: ConvertOptions.BadRealOptionsNameTheField).
+    if (!row.in_api || row.kind == OptionKind::kBool || row.kind == OptionKind::kEnum ||
+        row.dynamic_hi)
+      continue;
     SCOPED_TRACE(row.name);
     v1::ReplayOptions r;
     ASSERT_TRUE(WriteProtoOption(&r, row.name, row.hi + 1, row.choices).ok());

@@ -109,7 +109,10 @@ TEST(PlanFiles, WrittenPlanHasTheFormatsShapeAndReadsBackIdentically) {
   ASSERT_TRUE(plan.ok());
   physics::StabilityReport report;
   report.verdict = physics::Verdict::kStable;
-  report.transport.push_back({"+x", 0.4, "held"});
+  physics::TransportResult& held = report.transport.emplace_back();
+  held.direction = "+x";
+  held.held_g = 0.4;
+  held.reason = "held";
   const std::string out = TempPath("plan.json");
   ASSERT_TRUE(WritePlanFile(out, *plan, report).ok());
 
