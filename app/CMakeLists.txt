@@ -7,4 +7,4 @@ palletplan_library(palletplan_app DIR app
   SOURCES operations.cc pipeline.cc pipeline_options.cc
   PUBLIC palletplan::planner palletplan::sequence palletplan::physics palletplan::truss
     absl::status absl::statusor
-  PRIVATE absl::strings absl::str_format)
+  PRIVATE absl::strings absl::str_format absl::synchronization)

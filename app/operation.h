@@ -37,8 +37,12 @@ struct Progress {
   int runs_total = 0;
   int replay_done = 0;    // boxes replayed so far in the physics check
   int replay_total = 0;
-  std::string transport_direction;  // transport test: direction running
-  double transport_g = 0;           // and the level being tried (g)
+  // Transport test: the direction of the level that began last (directions
+  // run side by side) and that level (g); directions ended, of those tested.
+  std::string transport_direction;
+  double transport_g = 0;
+  int transport_directions_done = 0;
+  int transport_directions_total = 0;
 
   friend bool operator==(const Progress&, const Progress&) = default;
 };
@@ -53,6 +57,8 @@ void ForEachProgressField(P& p, F&& f) {
   f("best_score", p.best_score), f("runs_done", p.runs_done), f("runs_total", p.runs_total);
   f("replay_done", p.replay_done), f("replay_total", p.replay_total);
   f("transport_direction", p.transport_direction), f("transport_g", p.transport_g);
+  f("transport_directions_done", p.transport_directions_done);
+  f("transport_directions_total", p.transport_directions_total);
 }
 
 // Called from the operation's threads, as often as it likes; must be cheap

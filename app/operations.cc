@@ -5,11 +5,71 @@
 #include <cmath>
 #include <optional>
 
+#include "absl/base/thread_annotations.h"
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "physics/truss_replay.h"
 #include "planner/plan_checker.h"
 
 namespace palletplan::app {
+namespace {
+
+// The progress of one operation, updated from the planner's and the replay's
+// threads (the transport test's directions run on threads of their own):
+// each update changes the last report under a lock and passes the result on,
+// so a report always carries every earlier one's counts.
+// Thread safety: Update may be called from any thread.
+class ProgressRelay {
+ public:
+  ProgressRelay(const ProgressSink& sink, Progress first) : sink_(sink), last_(std::move(first)) {}
+  ProgressRelay(const ProgressRelay&) = delete;
+  ProgressRelay& operator=(const ProgressRelay&) = delete;
+
+  // Applies `change` to the last report and sends the result. The sink is
+  // called under the lock: reports reach it one at a time, in order.
+  template <typename F>
+  void Update(F&& change) {
+    if (!sink_) return;
+    absl::MutexLock lock(&mu_);
+    change(last_);
+    sink_(last_);
+  }
+
+  // Reports the replay's build (boxes replayed) and transport test
+  // (direction and level begun, directions ended) through this relay.
+  // REQUIRES: the relay outlives the replay run with `params`.
+  void Attach(physics::ReplayParams* params) {
+    if (!sink_) return;
+    const int directions = params->transport_test ? 4 : 0;
+    params->on_box = [this](int done, int total) {
+      Update([&](Progress& p) {
+        p.phase = "VERIFYING";
+        p.replay_done = done;
+        p.replay_total = total;
+      });
+    };
+    params->on_transport_level = [this, directions](const std::string& direction, double g) {
+      Update([&](Progress& p) {
+        p.transport_direction = direction;
+        p.transport_g = g;
+        p.transport_directions_total = directions;
+      });
+    };
+    params->on_transport_direction = [this, directions](const std::string&, int done) {
+      Update([&](Progress& p) {
+        p.transport_directions_done = done;
+        p.transport_directions_total = directions;
+      });
+    };
+  }
+
+ private:
+  const ProgressSink& sink_;
+  absl::Mutex mu_;
+  Progress last_ ABSL_GUARDED_BY(mu_);
+};
+
+}  // namespace
 
 absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOptions& options,
                                         StopToken stop, const ProgressSink& progress) {
@@ -26,37 +86,24 @@ absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOption
   base.boxes_total = static_cast<int>(order.total_boxes());
   base.phase = "PLANNING";
   progress(base);
-  Progress last = base;  // the planner's last report, for the replay's
+  ProgressRelay relay(progress, base);
   PipelineOptions with_progress = options;
   const ProgressFn on_plan = [&](const PlanProgress& p) {
-    Progress jp = base;
-    jp.k = p.k;
-    jp.iteration = p.iteration;
-    jp.boxes_placed = p.boxes_placed;
-    jp.best_score = p.best_score;
-    jp.runs_done = p.runs_done;
-    jp.runs_total = p.runs_total;
-    if (p.runs_total > 0 && p.runs_done >= p.runs_total) {
-      jp.phase = "VERIFYING";  // the sweep is over: sequence and replay follow
-      jp.replay_total = options.verify ? p.boxes_placed : 0;
-    }
-    last = jp;
-    progress(jp);
+    relay.Update([&](Progress& jp) {
+      jp = base;  // a new plan (the safety net re-plans): no replay counts yet
+      jp.k = p.k;
+      jp.iteration = p.iteration;
+      jp.boxes_placed = p.boxes_placed;
+      jp.best_score = p.best_score;
+      jp.runs_done = p.runs_done;
+      jp.runs_total = p.runs_total;
+      if (p.runs_total > 0 && p.runs_done >= p.runs_total) {
+        jp.phase = "VERIFYING";  // the sweep is over: sequence and replay follow
+        jp.replay_total = options.verify ? p.boxes_placed : 0;
+      }
+    });
   };
-  with_progress.replay.on_box = [&](int done, int total) {
-    Progress jp = last;
-    jp.phase = "VERIFYING";
-    jp.replay_done = done;
-    jp.replay_total = total;
-    last = jp;
-    progress(jp);
-  };
-  with_progress.replay.on_transport_level = [&](const std::string& direction, double g) {
-    Progress jp = last;
-    jp.transport_direction = direction;
-    jp.transport_g = g;
-    progress(jp);
-  };
+  relay.Attach(&with_progress.replay);
   return PlanAndVerify(order, with_progress, limited.token(), on_plan);
 }
 
@@ -64,15 +111,10 @@ absl::StatusOr<VerifyResult> VerifyPlan(const Order& order, const Plan& plan,
                                         const physics::ReplayParams& params, StopToken stop,
                                         const ProgressSink& progress) {
   physics::ReplayParams p = params;
-  if (progress) {
-    p.on_box = [&](int done, int total) {
-      Progress jp;
-      jp.phase = "VERIFYING";
-      jp.replay_done = done;
-      jp.replay_total = total;
-      progress(jp);
-    };
-  }
+  Progress base;
+  base.phase = "VERIFYING";
+  ProgressRelay relay(progress, base);
+  if (progress) relay.Attach(&p);
   VerifyResult out;
   absl::StatusOr<physics::StabilityReport> report = physics::Replay(plan, p, std::move(stop));
   if (!report.ok()) return report.status();

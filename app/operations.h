@@ -25,15 +25,18 @@ namespace palletplan::app {
 // safety net) of `order`, stopped by `stop` or at options.time_limit_s
 // (then the best plan so far, marked stopped, and no replay). Progress:
 // PLANNING (k, iteration, boxes placed, best score, runs of the sweep), then
-// VERIFYING (boxes replayed, transport direction and level). Errors as
+// VERIFYING (boxes replayed, transport direction and level, directions
+// ended). The sink is called from the planner's and the replay's threads,
+// one call at a time. Errors as
 // PlanAndVerify's (INTERNAL when the replay rejects the planner's plan).
 absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOptions& options,
                                         StopToken stop, const ProgressSink& progress = {});
 
 // Verify a plan from anywhere against its order: the replay's report and the
 // order's limits the plan breaks (pallet weight, load on top, orientations,
-// more boxes than ordered). Errors: the replay's pre-checks
-// (INVALID_ARGUMENT naming the boxes).
+// more boxes than ordered). Progress: VERIFYING (boxes replayed, transport
+// direction and level, directions ended), one call at a time. Errors: the
+// replay's pre-checks (INVALID_ARGUMENT naming the boxes).
 struct VerifyResult {
   physics::StabilityReport report;
   std::vector<std::string> violations;

@@ -496,6 +496,8 @@ TEST_F(SqliteJobStoreTest, ProgressIsPersisted) {
   p.replay_done = p.replay_total = 40;
   p.transport_direction = "-y";
   p.transport_g = 0.35;
+  p.transport_directions_done = 2;
+  p.transport_directions_total = 4;
   ASSERT_TRUE(store->UpdateProgress(id, "w", 1, p).ok());
   EXPECT_EQ(store->Get(id, false)->progress, p);
 

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <functional>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -375,7 +376,8 @@ TEST_F(JobServiceTest, TrussJobReturnsReplayedBins) {
 
 // The real work function, called directly (no throttle between it and the
 // sink): after the build's replay progress, the transport test reports each
-// direction and level, with the replay's counts kept.
+// direction's levels (the directions run side by side, so in any order) and
+// counts the directions ended up to 4, with the replay's counts kept.
 TEST(JobWorkTest, PalletJobReportsTheTransportTest) {
   const WorkFn work = MakeJobWork(JobWorkEnv{});
   Job job;
@@ -384,17 +386,64 @@ TEST(JobWorkTest, PalletJobReportsTheTransportTest) {
   std::vector<JobProgress> seen;
   auto result = work(job, StopToken{}, [&](const JobProgress& p) { seen.push_back(p); });
   ASSERT_TRUE(result.ok()) << result.status();
-  std::vector<std::string> directions;
+  std::set<std::string> directions;
+  int done = 0;
   for (const JobProgress& p : seen) {
     if (p.transport_direction.empty()) continue;
     EXPECT_EQ(p.phase, "VERIFYING");
     EXPECT_GT(p.transport_g, 0);
     EXPECT_EQ(p.replay_done, p.replay_total);
     EXPECT_GT(p.replay_total, 0);
-    if (directions.empty() || directions.back() != p.transport_direction)
-      directions.push_back(p.transport_direction);
+    EXPECT_EQ(p.transport_directions_total, 4);
+    EXPECT_GE(p.transport_directions_done, done);  // never goes back
+    done = p.transport_directions_done;
+    directions.insert(p.transport_direction);
   }
-  EXPECT_EQ(directions, (std::vector<std::string>{"+x", "-x", "+y", "-y"}));
+  EXPECT_EQ(directions, (std::set<std::string>{"+x", "-x", "+y", "-y"}));
+  EXPECT_EQ(done, 4);
+  EXPECT_EQ(seen.back().transport_directions_done, 4);
+}
+
+// A job with the transport test: WatchJob's events carry the test's progress
+// (the last one every direction ended), and the result carries each
+// direction's EUMOS 40509 verdict at the requested levels (EN 12195-1 here).
+TEST_F(JobServiceTest, WatchShowsTheTransportTestAndTheResultItsEumosVerdicts) {
+  StartService(nullptr);
+  v1::PlanPalletRequest order = SmallOrder("eumos");
+  v1::ReplayOptions* replay = order.mutable_options()->mutable_replay();
+  replay->set_transport_test(true);
+  replay->set_transport_preset(v1::TRANSPORT_PRESET_EN12195_1);
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(Submit(order), &a).ok());
+  const auto events = Watch(a.job().job_id());
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED) << events.back().error().message();
+  int done = 0;
+  for (const auto& e : events) {
+    if (e.progress().transport_directions_total() == 0) continue;
+    EXPECT_EQ(e.progress().transport_directions_total(), 4);
+    EXPECT_GE(e.progress().transport_directions_done(), done);
+    done = e.progress().transport_directions_done();
+  }
+  EXPECT_EQ(events.back().progress().transport_directions_done(), 4);
+  EXPECT_FALSE(events.back().progress().transport_direction().empty());
+
+  const v1::Job job = Get(a.job().job_id(), true);
+  EXPECT_EQ(job.progress().transport_directions_done(), 4);  // GetJob says the same
+  const v1::Verification& v = job.result().pallet().plan().verification();
+  ASSERT_EQ(v.verdict(), v1::STABLE) << v.reason();
+  EXPECT_GT(v.load_height_mm(), 0);
+  ASSERT_EQ(v.transport_size(), 4);
+  for (const v1::TransportResult& t : v.transport()) {
+    SCOPED_TRACE(t.direction());
+    EXPECT_TRUE(t.eumos().run()) << t.eumos().reason();
+    EXPECT_EQ(t.eumos().level_g(), t.direction() == "+x" ? 0.8 : 0.5);
+    EXPECT_DOUBLE_EQ(t.eumos().elastic_limit_mm(), 0.10 * v.load_height_mm());
+    EXPECT_DOUBLE_EQ(t.eumos().permanent_limit_mm(), 0.05 * v.load_height_mm());
+    EXPECT_EQ(t.eumos().passed(), t.eumos().reason().empty());
+    EXPECT_GT(t.levels_simulated(), 0);
+    EXPECT_GT(t.predicted_g(), 0);
+  }
 }
 
 }  // namespace
