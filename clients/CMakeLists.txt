@@ -1,6 +1,7 @@
 # palletctl, the operator's CLI (clients/palletctl/).
 #   palletplan::palletctl_lib  shared pieces of the subcommands (exit codes,
-#                              channel, planner flags, summaries, health stubs)
+#                              channel, planner flags, summaries, job progress,
+#                              health stubs)
 #   palletctl                  the executable: main.cc + every *_command.cc
 find_package(Protobuf REQUIRED)
 find_package(gRPC CONFIG REQUIRED)
@@ -30,6 +31,7 @@ set_source_files_properties(
 palletplan_library(palletplan_palletctl_lib DIR clients/palletctl
   SOURCES
     palletctl/common.cc
+    palletctl/job_progress.cc
     palletctl/plan_flags.cc
     palletctl/summary.cc
     ${PALLETCTL_HEALTH_OUT}/health.pb.cc

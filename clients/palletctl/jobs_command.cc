@@ -31,6 +31,7 @@
 #include <sstream>
 
 #include "clients/palletctl/common.h"
+#include "clients/palletctl/job_progress.h"
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
@@ -44,15 +45,6 @@ namespace v1 = palletplan::v1;
 constexpr double kDefaultDeadlineS = 30;
 constexpr double kDefaultWatchDeadlineS = 24 * 3600;
 
-std::string StateName(v1::JobState s) {
-  const std::string full = v1::JobState_Name(s);  // JOB_SUCCEEDED
-  return full.rfind("JOB_", 0) == 0 ? full.substr(4) : full;
-}
-
-bool IsTerminal(v1::JobState s) {
-  return s == v1::JOB_SUCCEEDED || s == v1::JOB_FAILED || s == v1::JOB_CANCELLED;
-}
-
 std::unique_ptr<v1::JobService::Stub> Stub(const GlobalOptions& global) {
   return v1::JobService::NewStub(MakeChannel(global));
 }
@@ -60,64 +52,6 @@ std::unique_ptr<v1::JobService::Stub> Stub(const GlobalOptions& global) {
 nlohmann::json JobJson(const google::protobuf::Message& m) {
   return nlohmann::json::parse(ToJson(m, /*pretty=*/false), nullptr, false);
 }
-
-// "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234", later
-// "VERIFYING ... replayed 40/40 transport -x 0.25 g"
-std::string ProgressText(const v1::JobProgress& p) {
-  std::ostringstream out;
-  out << (p.phase().empty() ? "-" : p.phase());
-  if (p.k() > 0) out << " k=" << p.k();
-  if (p.runs_total() > 0) out << " runs " << p.runs_done() << "/" << p.runs_total();
-  if (p.boxes_total() > 0) out << " boxes " << p.boxes_placed() << "/" << p.boxes_total();
-  if (p.best_score() > 0) out << " best " << std::fixed << std::setprecision(3) << p.best_score();
-  if (p.replay_total() > 0) out << " replayed " << p.replay_done() << "/" << p.replay_total();
-  if (!p.transport_direction().empty()) {
-    out << " transport " << p.transport_direction() << " " << std::fixed << std::setprecision(2)
-        << p.transport_g() << " g";
-  }
-  return out.str();
-}
-
-// Share of the work done, 0..1, for the bar.
-double Fraction(const v1::JobEvent& e) {
-  if (e.state() == v1::JOB_SUCCEEDED) return 1;
-  const v1::JobProgress& p = e.progress();
-  if (p.runs_total() <= 0) return 0;
-  // The sweep is most of the time; the last run's boxes move the bar within it.
-  double f = static_cast<double>(p.runs_done()) / p.runs_total();
-  if (p.runs_done() < p.runs_total() && p.boxes_total() > 0) {
-    f += (static_cast<double>(p.boxes_placed()) / p.boxes_total()) / p.runs_total();
-  }
-  return std::min(0.99, 0.95 * f);
-}
-
-// Prints one event: a redrawn bar on a terminal, a line otherwise.
-class ProgressPrinter {
- public:
-  explicit ProgressPrinter(bool tty) : tty_(tty) {}
-  void Print(const v1::JobEvent& e) {
-    const std::string text = StateName(e.state()) + " " + ProgressText(e.progress());
-    if (!tty_) {
-      std::cout << text << std::endl;
-      return;
-    }
-    constexpr int kWidth = 30;
-    const int filled = static_cast<int>(Fraction(e) * kWidth + 0.5);
-    std::string bar = "[" + std::string(filled, '#') + std::string(kWidth - filled, '.') + "]";
-    std::ostringstream line;
-    line << bar << " " << std::setw(3) << static_cast<int>(Fraction(e) * 100 + 0.5) << "% "
-         << text;
-    std::string s = line.str();
-    if (s.size() < last_width_) s += std::string(last_width_ - s.size(), ' ');
-    last_width_ = line.str().size();
-    std::cout << "\r" << s << std::flush;
-    if (IsTerminal(e.state())) std::cout << "\n";
-  }
-
- private:
-  bool tty_;
-  size_t last_width_ = 0;
-};
 
 // Follows `job_id` to its end; returns the final event in *last.
 grpc::Status Follow(const GlobalOptions& global, const std::string& job_id, bool print,
@@ -128,7 +62,7 @@ grpc::Status Follow(const GlobalOptions& global, const std::string& job_id, bool
   grpc::ClientContext context;
   SetDeadline(context, global.DeadlineOr(kDefaultWatchDeadlineS));
   std::unique_ptr<grpc::ClientReader<v1::JobEvent>> reader = stub->WatchJob(&context, request);
-  ProgressPrinter printer(isatty(STDOUT_FILENO) == 1 && !global.json);
+  ProgressPrinter printer(std::cout, isatty(STDOUT_FILENO) == 1 && !global.json);
   v1::JobEvent event;
   while (reader->Read(&event)) {
     *last = event;
@@ -234,7 +168,8 @@ grpc::Status GetJob(const GlobalOptions& global, const std::string& id, bool wit
 
 // Follows job `id` to its end (progress printed) and judges it: *code is
 // ExitForFinal's, or for a SUCCEEDED job its result's (ExitForResult; *done
-// gets the job with its result, and "verdict: X" is printed). False when an
+// gets the job with its result, and "verdict: X" is printed, for a pallet
+// then its transport lines). False when an
 // RPC failed: the error is reported and *code is its exit code.
 bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobEvent* last,
                     v1::Job* done, std::string* verdict, int* code) {
@@ -252,7 +187,12 @@ bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobE
     return false;
   }
   *code = ExitForResult(*done, verdict);
-  if (!global.json) std::cout << "verdict: " << *verdict << "\n";
+  if (!global.json) {
+    std::cout << "verdict: " << *verdict << "\n";
+    if (done->result().has_pallet()) {
+      PrintTransportSummary(std::cout, done->result().pallet().plan().verification());
+    }
+  }
   return true;
 }
 

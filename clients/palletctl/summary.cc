@@ -34,6 +34,48 @@ const char* RobotName(v1::RobotModel model) {
   }
 }
 
+// "EUMOS 40509:    +x pass 0.50 g, -x FAIL 0.50 g, ... (limits 120 mm
+// elastic, 60 mm permanent; load 1200 mm high)", then one line per direction
+// that failed or was not run, with its reason (one line when no direction
+// ran, for the same reason). Nothing when no direction has a verdict (a
+// report from a palletd before it).
+void PrintEumosLines(std::ostream& out, const v1::Verification& v) {
+  bool any = false;
+  for (const v1::TransportResult& t : v.transport()) any |= t.has_eumos();
+  if (!any) return;
+  bool none_run = true, one_reason = true;
+  for (const v1::TransportResult& t : v.transport()) {
+    none_run &= !t.eumos().run();
+    one_reason &= t.eumos().reason() == v.transport(0).eumos().reason();
+  }
+  if (none_run && one_reason) {  // e.g. "not run: the load is UNSTABLE"
+    out << "EUMOS 40509:    " << v.transport(0).eumos().reason() << "\n";
+    return;
+  }
+  out << "EUMOS 40509:   ";
+  const char* sep = " ";
+  for (const v1::TransportResult& t : v.transport()) {
+    const v1::EumosVerdict& e = t.eumos();
+    out << sep << t.direction() << " "
+        << (!e.run() ? "not run" : e.passed() ? "pass" : "FAIL");
+    if (e.run()) out << " " << Fmt("%.2f", e.level_g()) << " g";
+    sep = ", ";
+  }
+  for (const v1::TransportResult& t : v.transport()) {
+    if (!t.eumos().run()) continue;
+    out << " (limits " << Fmt("%.0f", t.eumos().elastic_limit_mm()) << " mm elastic, "
+        << Fmt("%.0f", t.eumos().permanent_limit_mm()) << " mm permanent; load "
+        << Fmt("%.0f", v.load_height_mm()) << " mm high)";
+    break;
+  }
+  out << "\n";
+  for (const v1::TransportResult& t : v.transport()) {
+    const v1::EumosVerdict& e = t.eumos();
+    if (e.passed() || e.reason().empty()) continue;
+    out << "  " << t.direction() << ":           " << e.reason() << "\n";
+  }
+}
+
 void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
                             const v1::Plan& plan) {
   out << "verdict:        " << v1::Verdict_Name(v.verdict());
@@ -67,19 +109,23 @@ void PrintVerificationLines(std::ostream& out, const v1::Verification& v,
         << " deg\n";
   }
   if (v.attempts() > 1) out << "re-planned:     " << v.retry_note() << "\n";
-  if (v.transport_size() > 0) {
-    out << "transport held:";
-    for (const v1::TransportResult& t : v.transport()) {
-      out << " " << t.direction() << " " << Fmt("%.2f", t.held_g()) << " g";
-    }
-    if (v.verdict() != v1::NOT_RUN && v.stopped() != v1::STOP_NONE) {
-      out << " (cut short: " << StopName(v.stopped()) << ")";
-    }
-    out << "\n";
-  }
+  PrintTransportSummary(out, v);
 }
 
 }  // namespace
+
+void PrintTransportSummary(std::ostream& out, const v1::Verification& v) {
+  if (v.transport_size() == 0) return;
+  out << "transport held:";
+  for (const v1::TransportResult& t : v.transport()) {
+    out << " " << t.direction() << " " << Fmt("%.2f", t.held_g()) << " g";
+  }
+  if (v.verdict() != v1::NOT_RUN && v.stopped() != v1::STOP_NONE) {
+    out << " (cut short: " << StopName(v.stopped()) << ")";
+  }
+  out << "\n";
+  PrintEumosLines(out, v);
+}
 
 ExitCode ExitCodeForPlan(const v1::Plan& plan) {
   const v1::Verdict verdict = plan.verification().verdict();

@@ -21,10 +21,16 @@ ExitCode ExitCodeForVerification(const palletplan::v1::Verification& verificatio
 
 // A few lines: boxes stacked / ordered (and what was not placed), density,
 // avg support, face contacts, verdict, first box that moved, transport
-// figures, runtimes. `call_s` is the wall time of the RPC as the client saw it.
+// figures (levels held, EUMOS 40509 verdicts), runtimes. `call_s` is the wall time of the RPC as the client saw it.
 void PrintPlanSummary(std::ostream& out, const palletplan::v1::Plan& plan, double call_s);
 void PrintVerificationSummary(std::ostream& out, const palletplan::v1::Verification& v,
                               const palletplan::v1::Plan& plan, double call_s);
+
+// The transport test's lines of those summaries: "transport held: +x 0.50 g
+// ..." and "EUMOS 40509:    +x pass 0.50 g, ..." (each direction's verdict at
+// its level, the deformation limits, the reason of each direction that
+// failed). Nothing when the test was off.
+void PrintTransportSummary(std::ostream& out, const palletplan::v1::Verification& v);
 
 // The same as JSON: {"order_id", "metrics": {...}, "unplaced": [...],
 // "verification": {... without the per-box list ...}, "call_s"} (message

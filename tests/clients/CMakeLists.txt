@@ -1,4 +1,5 @@
-palletplan_test(palletctl_summary_test SOURCES summary_test.cc LINK palletplan::palletctl_lib
+palletplan_test(palletctl_summary_test SOURCES summary_test.cc job_progress_test.cc
+  LINK palletplan::palletctl_lib
   DISCOVER DISCOVERY_TIMEOUT 30)
 palletplan_test(palletctl_plan_flags_test SOURCES plan_flags_test.cc
   LINK palletplan::palletctl_lib DISCOVER DISCOVERY_TIMEOUT 30)

@@ -145,6 +145,31 @@ TEST_F(PalletctlTest, PlanGoodOrderExitsZeroAndWritesValidStablePlan) {
       << r.out;
   EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("transport held:"), std::string::npos) << r.out;
+  // Each direction's EUMOS 40509 verdict at the default 0.5 g, in the file
+  // and on the summary line.
+  EXPECT_GT(plan.verification().load_height_mm(), 0);
+  for (const v1::TransportResult& t : plan.verification().transport()) {
+    EXPECT_TRUE(t.eumos().run()) << t.direction() << ": " << t.eumos().reason();
+    EXPECT_EQ(t.eumos().level_g(), 0.5);
+    const std::string verdict = t.eumos().passed() ? " pass 0.50 g" : " FAIL 0.50 g";
+    EXPECT_NE(r.out.find(t.direction() + verdict), std::string::npos) << r.out;
+  }
+  EXPECT_NE(r.out.find("EUMOS 40509:    +x "), std::string::npos) << r.out;
+}
+
+// `submit --wait` with the transport test and the EN 12195-1 preset: the
+// progress lines (plain: stdout is not a terminal) follow the test to its
+// four directions, and the transport lines follow the verdict.
+TEST_F(PalletctlTest, SubmitWaitFollowsTheTransportTestAndShowsItsEumosVerdicts) {
+  const RunResult r = Ctl({"submit", kOrder, "--wait", "--k-max", "6", "--transport-preset",
+                           "en12195-1"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("SUCCEEDED DONE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" directions 4/4\n"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("\r"), std::string::npos) << r.out;  // no bar off a terminal
+  EXPECT_NE(r.out.find("verdict: STABLE\ntransport held:"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("EUMOS 40509:    +x "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" 0.80 g, -x "), std::string::npos) << r.out;  // +x forward: 0.8 g
 }
 
 TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {

@@ -37,6 +37,51 @@ TEST(SummaryTest, TransportLineOfAFinishedTestHasNoNote) {
   EXPECT_EQ(out.str().find("cut short"), std::string::npos) << out.str();
 }
 
+// The EUMOS 40509 line: each direction's verdict at its level (EN 12195-1's
+// 0.8 g forward here), the limits, and why a direction failed.
+TEST(SummaryTest, EumosLineGivesEachDirectionsVerdictAndLevel) {
+  v1::Verification v = StableWithTransport();
+  v.set_load_height_mm(1200);
+  for (v1::TransportResult& t : *v.mutable_transport()) {
+    v1::EumosVerdict* e = t.mutable_eumos();
+    e->set_run(true);
+    e->set_level_g(t.direction() == "+x" ? 0.8 : 0.5);
+    e->set_passed(t.direction() != "-y");
+    e->set_elastic_limit_mm(120);
+    e->set_permanent_limit_mm(60);
+    if (!e->passed()) e->set_reason("box 4 'C' moved 130 mm sideways, over the elastic limit");
+  }
+  std::ostringstream out;
+  PrintVerificationSummary(out, v, v1::Plan{}, 1.0);
+  EXPECT_NE(out.str().find("EUMOS 40509:    +x pass 0.80 g, -x pass 0.50 g, +y pass 0.50 g, -y "
+                           "FAIL 0.50 g (limits 120 mm elastic, 60 mm permanent; load 1200 mm "
+                           "high)\n  -y:           box 4 'C' moved 130 mm sideways, over the "
+                           "elastic limit\n"),
+            std::string::npos)
+      << out.str();
+}
+
+TEST(SummaryTest, EumosLineOfAnUnstableLoadIsOneLine) {
+  v1::Verification v = StableWithTransport();
+  v.set_verdict(v1::UNSTABLE);
+  for (v1::TransportResult& t : *v.mutable_transport()) {
+    t.set_held_g(0);
+    t.mutable_eumos()->set_reason("not run: the load is UNSTABLE");
+  }
+  std::ostringstream out;
+  PrintTransportSummary(out, v);
+  EXPECT_EQ(out.str(),
+            "transport held: +x 0.00 g -x 0.00 g +y 0.00 g -y 0.00 g\n"
+            "EUMOS 40509:    not run: the load is UNSTABLE\n");
+}
+
+// A report without EUMOS verdicts (an older palletd) prints no EUMOS line.
+TEST(SummaryTest, NoEumosLineWithoutVerdicts) {
+  std::ostringstream out;
+  PrintTransportSummary(out, StableWithTransport());
+  EXPECT_EQ(out.str().find("EUMOS"), std::string::npos) << out.str();
+}
+
 // BoxMotion indices count placements in seq order; the plan file may list
 // them in another.
 TEST(SummaryTest, FirstMoverIsNamedBySeqOrder) {
