@@ -38,6 +38,7 @@ add_subdirectory(proto)    # palletplan.v1 messages and stubs
 add_subdirectory(app)      # one use case per operation (no proto)
 add_subdirectory(jobs)     # durable jobs: store and runner (no proto)
 add_subdirectory(api)      # proto <-> domain, files, request checks, option flags
+add_subdirectory(render)   # pictures of plans: SVG, PNG, an offline three.js page
 add_subdirectory(server)   # palletd: gRPC adapters over app/
 add_subdirectory(clients)  # palletctl
 add_subdirectory(bench)    # benchmark programs

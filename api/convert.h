@@ -83,10 +83,12 @@ physics::StabilityReport FromProto(const v1::Verification& verification);
 v1::Side ToProto(Side side);
 std::optional<Side> SideFromProto(int side);  // nullopt for unknown / UNSPECIFIED
 v1::Verdict ToProto(physics::Verdict verdict);
+Verdict VerdictFromProto(int verdict);  // NOT_RUN for unknown values
 v1::StopReason ToProto(StopReason reason);
 v1::RobotModel ToProto(RobotModel model);
 // ROBOT_MODEL_UNSPECIFIED = one-sided; nullopt for unknown values.
 std::optional<RobotModel> RobotModelFromProto(int model);
 v1::ApproachSide ToProto(ApproachSide side);
+ApproachSide ApproachFromProto(int side);  // kUnknown for unknown values
 
 }  // namespace palletplan
