@@ -15,11 +15,15 @@
 #       at the end; one summary line per plan on stdout
 #
 # Environment: DATA (default /work/shared/data), the shared data's root;
+# PLANNER_FLAGS (default "--algorithm schuster --no-robot-constraint": the
+# default planner of c911e4a, which made the measured plans; empty for a
+# palletbench from before those flags);
 # PLAN_GROUPS (default "s1 nist br s2 s2-cm15 eb"); ONLY / SKIP: plan names
 # (space-separated) to replay alone / to leave out.
 set -euo pipefail
 DATA=${DATA:-/work/shared/data}
 PLAN_GROUPS=${PLAN_GROUPS:-s1 nist br s2 s2-cm15 eb}
+PLANNER_FLAGS=${PLANNER_FLAGS-"--algorithm schuster --no-robot-constraint"}
 
 # The data folder of a group and palletbench's options for it (k_max as in
 # the pallet planner section of docs/BENCHMARKS.md).
@@ -51,8 +55,8 @@ case ${1:-} in
   plan)
     [ $# -eq 3 ] || { echo "usage: $0 plan PALLETBENCH PLANS_DIR" >&2; exit 2; }
     for g in $PLAN_GROUPS; do
-      # shellcheck disable=SC2046
-      "$2" $(orders "$g") $(options "$g") --no-verify --out "$3/$g"
+      # shellcheck disable=SC2046,SC2086
+      "$2" $(orders "$g") $(options "$g") $PLANNER_FLAGS --no-verify --out "$3/$g"
     done
     ;;
   replay)

@@ -30,8 +30,7 @@ std::string ProgressText(const v1::JobProgress& p) {
         << p.transport_g() << " g";
   }
   if (p.transport_directions_total() > 0) {
-    out << " directions " << p.transport_directions_done() << "/"
-        << p.transport_directions_total();
+    out << " directions " << p.transport_directions_done() << "/" << p.transport_directions_total();
   }
   return out.str();
 }

@@ -2,9 +2,9 @@
 // two ways of printing (a bar redrawn on a terminal, plain lines otherwise).
 #include "clients/palletctl/job_progress.h"
 
-#include <sstream>
-
 #include <gtest/gtest.h>
+
+#include <sstream>
 
 namespace palletplan::palletctl {
 namespace {
@@ -82,21 +82,21 @@ TEST(JobProgressTest, PlainLinesWhenNotATerminal) {
   ProgressPrinter printer(out, /*tty=*/false);
   v1::JobEvent e = PalletJob()[7];
   printer.Print(e);
-  EXPECT_EQ(out.str(), "RUNNING VERIFYING runs 2/2 boxes 20/40 replayed 40/40 transport +x "
-                       "0.25 g directions 2/4\n");
+  EXPECT_EQ(out.str(),
+            "RUNNING VERIFYING runs 2/2 boxes 20/40 replayed 40/40 transport +x "
+            "0.25 g directions 2/4\n");
 }
 
 TEST(JobProgressTest, ABarRedrawnInPlaceOnATerminal) {
   std::ostringstream out;
   ProgressPrinter printer(out, /*tty=*/true);
   const std::vector<v1::JobEvent> events = PalletJob();
-  printer.Print(events[4]);    // the build replayed: 75 %
+  printer.Print(events[4]);      // the build replayed: 75 %
   printer.Print(events.back());  // SUCCEEDED: 100 %, then a newline
   const std::string s = out.str();
   EXPECT_EQ(s.find('\n'), s.size() - 1) << s;  // one line, redrawn with \r
   EXPECT_EQ(s.rfind("\r[", 0), 0u) << s;
-  EXPECT_NE(s.find("[#######################.......]  75% RUNNING VERIFYING"),
-            std::string::npos)
+  EXPECT_NE(s.find("[#######################.......]  75% RUNNING VERIFYING"), std::string::npos)
       << s;
   EXPECT_NE(s.find("\r[##############################] 100% SUCCEEDED DONE"), std::string::npos)
       << s;
