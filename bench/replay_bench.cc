@@ -1,27 +1,44 @@
-// replay_bench: wall time of the physics replay (build sequence + settle, and
-// separately the transport test) on generated stable pallets, or on plan
-// files.
+// replay_bench: cost of the physics replay (build sequence + final settle, and
+// the transport test) on generated stable pallets, or on plan files.
 //
-//   replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I]
-//                [--heavy-ratio R] [--only NAME]
+//   replay_bench [options] [--only NAME]
 //       generated pallets: column grids and interlocked (brick) stacks of
-//       50 and 600 boxes, and a case under a 20 kg box at three mass ratios
-//   replay_bench [--reps N] [--transport] PLAN.json ORDER.json [PLAN ORDER ...]
+//       50 and 600 boxes, and a case under a 20 kg box at four mass ratios
+//   replay_bench [options] PLAN.json ORDER.json [PLAN ORDER ...]
 //       plan files in the docs/FORMATS.md shape; masses from the order's items
 //       (by sku), or from a placement's "weight_kg" when it has one.
 //
-// --depth D sets ReplayParams::settle_support_depth (-1 = all the way down).
-// --iterations I sets the solver iterations, the heavy-load ones included.
-// --full turns off freezing of settled boxes (every placed box simulated every
-// step) to compare. --speeds-only sets ReplayParams::jitter_is_rest false (the
-// final settle's rest judged by the rest speeds alone, the rule before
-// 2026-12-14). Prints one line per case: boxes, verdict, steps, simulated
-// seconds, median wall seconds over the repetitions, first mover.
+// Options (each sets one ReplayParams field; default: the field's default,
+// transport test off):
+//   --reps N              repetitions (median times), default 5
+//   --transport           transport test on
+//   --depth D             settle_support_depth (-1 = all the way down)
+//   --iterations I        solver_iterations and heavy_load_solver_iterations
+//   --heavy-ratio R       heavy_load_ratio
+//   --heavy-iterations I  heavy_load_solver_iterations
+//   --heavy-step S        heavy_load_time_step_s
+//   --full                freeze_settled false (every placed box simulated)
+//   --speeds-only         jitter_is_rest false (final settle: the rest speeds alone)
+//   --final-sleep W       final_settle_sleep_windows
+//   --search ramp|predicted  transport_search
+//   --ramp S --hold S --min-hold S  transport_ramp_s, _hold_s, _min_hold_s
+//   --transport-jitter / --no-transport-jitter  transport_jitter_is_rest
+//   --sleep W             transport_sleep_windows
+//   --pre-settle S        transport_settle_s
+//   --threads N           transport_threads
+//   --level G / --en12195 transport_level_g / the EN 12195-1 preset
+// Prints per case: boxes, verdict, steps, simulated seconds, median wall and
+// CPU seconds (every thread of the process) over the repetitions, the levels
+// held; then where the time went (build, final settle, transport: simulated
+// seconds, steps, bodies simulated per step, CPU and wall time of the last
+// repetition) and per direction the statics' prediction, the levels
+// simulated and the EUMOS 40509 verdict.
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -117,11 +134,11 @@ bool ReadPlan(const std::string& plan_path, const std::string& order_path, Plan*
   return true;
 }
 
-// CPU time of this thread: on a shared machine this, not wall time, shows
-// what the replay costs.
-double ThreadCpuSeconds() {
+// CPU time of this process (every thread): on a shared machine this, not
+// wall time, shows what the replay costs.
+double CpuSeconds() {
   timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
   return ts.tv_sec + ts.tv_nsec * 1e-9;
 }
 
@@ -132,9 +149,9 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   std::vector<double> walls, cpus;
   physics::StabilityReport last;
   for (int r = 0; r < reps; ++r) {
-    const double cpu0 = ThreadCpuSeconds();
+    const double cpu0 = CpuSeconds();
     auto report = physics::Replay(plan, params);
-    cpus.push_back(ThreadCpuSeconds() - cpu0);
+    cpus.push_back(CpuSeconds() - cpu0);
     if (!report.ok()) {
       std::printf("%-28s rejected: %s\n", name.c_str(), std::string(report.status().message()).c_str());
       return false;
@@ -153,8 +170,32 @@ bool Run(const std::string& name, const Plan& plan, const physics::ReplayParams&
   std::printf("\n");
   std::fflush(stdout);
   if (last.verdict == physics::Verdict::kUnstable) std::printf("    reason: %s\n", last.reason.c_str());
-  for (const auto& t : last.transport)
-    std::printf("    transport %s: %s\n", t.direction.c_str(), t.reason.c_str());
+  // Where the time went (the last repetition).
+  auto phase = [](const char* name, const physics::PhaseTime& t) {
+    std::printf("  %s sim %.2f s (%d steps) cpu %.3f s wall %.3f s", name, t.simulated_s, t.steps,
+                t.cpu_s, t.wall_s);
+    if (t.steps > 0) std::printf(" bodies/step %.0f", static_cast<double>(t.body_steps) / t.steps);
+  };
+  std::printf("    phases:");
+  phase("build", last.build_time);
+  phase("| final settle", last.final_settle_time);
+  if (!last.transport.empty()) phase("| transport", last.transport_time);
+  std::printf("\n");
+  for (const auto& t : last.transport) {
+    std::printf("    transport %s: held %.2f g (statics %.2f g, %s), %d levels, sim %.2f s (settle %.2f s) bodies/step %.0f cpu %.3f s wall %.3f s: %s\n",
+                t.direction.c_str(), t.held_g, t.predicted_g, t.predicted_by.c_str(),
+                t.levels_simulated, t.time.simulated_s, t.settle_time.simulated_s,
+                t.time.steps > 0 ? static_cast<double>(t.time.body_steps) / t.time.steps : 0.0,
+                t.time.cpu_s, t.time.wall_s, t.reason.c_str());
+    const physics::EumosVerdict& e = t.eumos;
+    if (e.run) {
+      std::printf("    eumos %s at %.2f g: %s, elastic %.1f mm (limit %.0f), permanent %.1f mm (limit %.0f), sim %.2f s bodies/step %.0f cpu %.3f s%s%s\n",
+                  t.direction.c_str(), e.level_g, e.passed ? "PASS" : "FAIL", e.elastic_mm,
+                  e.elastic_limit_mm, e.permanent_mm, e.permanent_limit_mm, e.time.simulated_s,
+                  e.time.steps > 0 ? static_cast<double>(e.time.body_steps) / e.time.steps : 0.0,
+                  e.time.cpu_s, e.reason.empty() ? "" : ": ", e.reason.c_str());
+    }
+  }
   return true;
 }
 
@@ -166,27 +207,53 @@ int main(int argc, char** argv) {
   params.transport_test = false;
   std::vector<std::string> files;
   std::string only;  // run only the generated cases whose name contains this
+  using Params = physics::ReplayParams;
+  // Options with a value: flag -> what it sets.
+  const std::map<std::string, std::function<void(const char*)>> valued = {
+      {"--reps", [&](const char* v) { reps = std::max(1, std::atoi(v)); }},
+      {"--only", [&](const char* v) { only = v; }},
+      {"--depth", [&](const char* v) { params.settle_support_depth = std::atoi(v); }},
+      {"--iterations",
+       [&](const char* v) {
+         params.solver_iterations = std::max(1, std::atoi(v));
+         params.heavy_load_solver_iterations = params.solver_iterations;
+       }},
+      {"--heavy-ratio", [&](const char* v) { params.heavy_load_ratio = std::atof(v); }},
+      {"--heavy-iterations",
+       [&](const char* v) { params.heavy_load_solver_iterations = std::atoi(v); }},
+      {"--heavy-step", [&](const char* v) { params.heavy_load_time_step_s = std::atof(v); }},
+      {"--search",
+       [&](const char* v) {
+         params.transport_search = std::string(v) == "ramp" ? Params::TransportSearch::kRamp
+                                                            : Params::TransportSearch::kPredicted;
+       }},
+      {"--hold", [&](const char* v) { params.transport_hold_s = std::atof(v); }},
+      {"--min-hold", [&](const char* v) { params.transport_min_hold_s = std::atof(v); }},
+      {"--ramp", [&](const char* v) { params.transport_ramp_s = std::atof(v); }},
+      {"--threads", [&](const char* v) { params.transport_threads = std::atoi(v); }},
+      {"--sleep", [&](const char* v) { params.transport_sleep_windows = std::atoi(v); }},
+      {"--final-sleep", [&](const char* v) { params.final_settle_sleep_windows = std::atoi(v); }},
+      {"--pre-settle", [&](const char* v) { params.transport_settle_s = std::atof(v); }},
+      {"--level", [&](const char* v) { params.transport_level_g = std::atof(v); }},
+  };
+  // Flags.
+  const std::map<std::string, std::function<void()>> flags = {
+      {"--transport", [&] { params.transport_test = true; }},
+      {"--en12195", [&] { params.transport_preset = Params::TransportPreset::kEn12195; }},
+      {"--transport-jitter", [&] { params.transport_jitter_is_rest = true; }},
+      {"--no-transport-jitter", [&] { params.transport_jitter_is_rest = false; }},
+      {"--full", [&] { params.freeze_settled = false; }},
+      {"--speeds-only", [&] { params.jitter_is_rest = false; }},
+  };
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--reps" && i + 1 < argc) {
-      reps = std::max(1, std::atoi(argv[++i]));
-    } else if (a == "--transport") {
-      params.transport_test = true;
-    } else if (a == "--only" && i + 1 < argc) {
-      only = argv[++i];
-    } else if (a == "--depth" && i + 1 < argc) {
-      params.settle_support_depth = std::atoi(argv[++i]);
-    } else if (a == "--iterations" && i + 1 < argc) {
-      params.solver_iterations = std::max(1, std::atoi(argv[++i]));
-      params.heavy_load_solver_iterations = params.solver_iterations;
-    } else if (a == "--heavy-ratio" && i + 1 < argc) {
-      params.heavy_load_ratio = std::atof(argv[++i]);
-    } else if (a == "--full") {
-      params.freeze_settled = false;
-    } else if (a == "--speeds-only") {
-      params.jitter_is_rest = false;
+    if (auto v = valued.find(a); v != valued.end() && i + 1 < argc) {
+      v->second(argv[++i]);
+    } else if (auto f = flags.find(a); f != flags.end()) {
+      f->second();
     } else if (a == "-h" || a == "--help") {
-      std::printf("usage: replay_bench [--reps N] [--transport] [--full] [--speeds-only] [--depth D] [--iterations I] [--heavy-ratio R] [--only NAME] [PLAN.json ORDER.json]...\n");
+      std::printf("usage: replay_bench [options] [--only NAME] [PLAN.json ORDER.json]...\n"
+                  "(options: the comment at the top of bench/replay_bench.cc)\n");
       return 0;
     } else {
       files.push_back(a);

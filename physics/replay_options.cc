@@ -46,6 +46,22 @@ OptionTable<P> MakeTable() {
       Opt<&P::transport_hold_s>("transport_hold_s", "transport-hold",
                                 "longest time each transport level is held")
           .Range(0, 60).LoOpen().Unit("s").Applies(TransportOn),
+      Opt<&P::transport_level_g>("transport_level_g", "transport-level-g",
+                                 "acceleration of each direction's EUMOS 40509 verdict")
+          .Range(0, 10).LoOpen().Unit("g").Applies(TransportOn),
+      Opt<&P::transport_preset>("transport_preset", "transport-preset",
+                                "the accelerations of the EUMOS 40509 verdict per direction (+x "
+                                "= forward)")
+          .Choices({{"uniform", "TRANSPORT_PRESET_UNIFORM",
+                     static_cast<int>(P::TransportPreset::kUniform),
+                     "transport_level_g in every direction"},
+                    {"en12195-1", "TRANSPORT_PRESET_EN12195_1",
+                     static_cast<int>(P::TransportPreset::kEn12195),
+                     "EN 12195-1: 0.8 g forward, 0.5 g backward and sideways"}}),
+      Opt<&P::eumos_hold_s>("eumos_hold_s", "eumos-hold",
+                            "time the EUMOS 40509 test holds its level (the standard: at least "
+                            "0.3 s)")
+          .Range(0, 60).Unit("s").Applies(TransportOn),
       // Parameters of the replay that requests do not set.
       Opt<&P::heavy_load_ratio>("heavy_load_ratio", "",
                                 "a box carrying more than this times its own mass switches the "
@@ -93,6 +109,45 @@ OptionTable<P> MakeTable() {
                                     "shortest time a transport level is held before it may count "
                                     "as held")
           .Range(0, 60).Unit("s").Applies(TransportOn).Internal(),
+      Opt<&P::final_settle_sleep_windows>("final_settle_sleep_windows", "",
+                                          "final settle: a box at rest this many windows in a "
+                                          "row, no neighbour of which moved, is held static "
+                                          "(0 = never)")
+          .Range(0, 1000000).Internal(),
+      Opt<&P::transport_ramp_s>("transport_ramp_s", "",
+                                "time the transport acceleration takes to rise to its level")
+          .Range(0, 10).Unit("s").Applies(TransportOn).Internal(),
+      Opt<&P::transport_jitter_is_rest>("transport_jitter_is_rest", "",
+                                        "a box jittering inside the reach it already had is at "
+                                        "rest while a transport level is held")
+          .Internal(),
+      Opt<&P::transport_search>("transport_search", "", "which transport levels are simulated")
+          .Choices({{"predicted", "", static_cast<int>(P::TransportSearch::kPredicted),
+                     "around the statics prediction, then bisection"},
+                    {"ramp", "", static_cast<int>(P::TransportSearch::kRamp),
+                     "every level in turn, in one world"}})
+          .Internal(),
+      Opt<&P::eumos_elastic_fraction>("eumos_elastic_fraction", "",
+                                      "EUMOS 40509: largest elastic deformation, a fraction of "
+                                      "the load height")
+          .Range(0, 10).LoOpen().Applies(TransportOn).Internal(),
+      Opt<&P::eumos_permanent_fraction>("eumos_permanent_fraction", "",
+                                        "EUMOS 40509: largest permanent deformation, a fraction "
+                                        "of the load height")
+          .Range(0, 10).LoOpen().Applies(TransportOn).Internal(),
+      Opt<&P::transport_threads>("transport_threads", "",
+                                 "threads the transport directions run on (0 = the machine's "
+                                 "cores, at most 4)")
+          .Range(0, 64).Applies(TransportOn).Internal(),
+      Opt<&P::transport_sleep_windows>("transport_sleep_windows", "",
+                                       "transport test: a box at rest this many windows in a "
+                                       "row, no neighbour of which moved, is held static (0 = "
+                                       "never)")
+          .Range(0, 1000000).Applies(TransportOn).Internal(),
+      Opt<&P::transport_settle_s>("transport_settle_s", "",
+                                  "settle under plain gravity before each transport test (0 = "
+                                  "none)")
+          .Range(0, 600).Unit("s").Applies(TransportOn).Internal(),
   };
 }
 
