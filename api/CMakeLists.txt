@@ -19,7 +19,7 @@ palletplan_library(palletplan_api DIR api
   PUBLIC palletplan::proto palletplan::app palletplan::jobs palletplan::planner
     palletplan::physics palletplan::truss protobuf::libprotobuf CLI11::CLI11
     absl::status absl::statusor absl::strings
-  PRIVATE absl::str_format)
+  PRIVATE absl::str_format nlohmann_json::nlohmann_json)
 
 # Prints (or writes into docs/OPTIONS.md) the options tables.
 add_executable(options_doc options_doc_main.cc)

@@ -5,6 +5,11 @@
 #include "absl/status/status.h"
 #include "google/protobuf/descriptor.h"
 #include "api/enum_map.h"
+#include "api/option_proto.h"
+#include "api/plan_files.h"
+#include "physics/replay_options.h"
+#include "planner/beam_search_options.h"
+#include "planner/truss/truss_options.h"
 #include "google/protobuf/io/coded_stream.h"
 #include "google/protobuf/io/zero_copy_stream_impl_lite.h"
 
@@ -104,6 +109,63 @@ std::string SerializeDeterministic(const google::protobuf::Message& message) {
     message.SerializeToCodedStream(&coded);
   }
   return out;
+}
+
+namespace {
+
+// Clears the fields of `m` that `table`'s rows name and that equal the row's
+// value in `base`.
+template <typename P>
+void ClearDefaults(google::protobuf::Message* m, const OptionTable<P>& table, const P& base) {
+  const google::protobuf::Descriptor* d = m->GetDescriptor();
+  for (const OptionSpec<P>& o : table) {
+    if (!o.in_api) continue;
+    ProtoOptionValue v;
+    if (!ReadProtoOption(*m, o.name, "", &v).ok() || !v.given) continue;
+    double value = v.value;
+    if (o.kind == OptionKind::kEnum) {
+      const OptionChoice* match = nullptr;
+      for (const OptionChoice& c : o.choices)
+        if (v.enum_name == c.proto_name) match = &c;
+      if (match == nullptr) continue;
+      value = match->value;
+    }
+    if (value == o.get(base)) m->GetReflection()->ClearField(m, d->FindFieldByName(o.name));
+  }
+}
+
+}  // namespace
+
+std::string NormalizedJobRequest(const v1::JobRequest& request,
+                                 const PipelineOptions& defaults) {
+  v1::JobRequest n = request;
+  n.DiscardUnknownFields();
+  if (n.has_pallet() && n.pallet().has_options()) {
+    v1::PlanOptions* o = n.mutable_pallet()->mutable_options();
+    ClearDefaults(o, BeamSearchOptions(), defaults.beam);
+    ClearDefaults(o, PipelineOptionTable(), defaults);
+    if (o->has_replay()) {
+      ClearDefaults(o->mutable_replay(), physics::ReplayOptions(), defaults.replay);
+      if (o->replay().ByteSizeLong() == 0) o->clear_replay();
+    }
+    if (o->ByteSizeLong() == 0) n.mutable_pallet()->clear_options();
+  }
+  if (n.has_truss()) {
+    v1::TrussJobSpec* t = n.mutable_truss();
+    if (!t->job_json().empty() && !t->has_request()) {
+      v1::PlanTrussRequest typed;
+      if (ParseJson(t->job_json(), "job_json", &typed).ok()) {
+        t->clear_job_json();
+        *t->mutable_request() = std::move(typed);
+      }
+    }
+    if (t->has_request() && t->request().has_options()) {
+      v1::TrussOptions* o = t->mutable_request()->mutable_options();
+      ClearDefaults(o, truss::TrussOptions(), truss::TrussParams{});
+      if (o->ByteSizeLong() == 0) t->mutable_request()->clear_options();
+    }
+  }
+  return SerializeDeterministic(n);
 }
 
 }  // namespace palletplan::jobs

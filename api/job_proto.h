@@ -10,6 +10,7 @@
 #include "palletplan/v1/jobs.pb.h"
 #include "jobs/job.h"
 #include "jobs/job_runner.h"
+#include "app/pipeline.h"
 
 namespace palletplan::jobs {
 
@@ -29,6 +30,17 @@ v1::JobEvent ToProto(const std::string& job_id, const JobUpdate& update);
 // The same message always gives the same bytes (map order fixed), so that a
 // resubmitted request compares equal.
 std::string SerializeDeterministic(const google::protobuf::Message& message);
+
+// The bytes a job's request is stored as and its idempotency key compares:
+// the request normalised, so that requests that mean the same are equal.
+// Unknown fields are dropped, fields come in one order (deterministic
+// serialization), every option equal to its default (`defaults`, the
+// server's, for a pallet order; the thesis defaults for a truss job) is
+// cleared, an options message left empty is cleared (`options: {}` equals
+// no options), and a truss job given as job_json is stored as the typed
+// request it parses to.
+std::string NormalizedJobRequest(const v1::JobRequest& request,
+                                 const PipelineOptions& defaults);
 
 // The state names of JobStateName ("SUCCEEDED") for a proto state.
 const char* JobStateProtoName(v1::JobState state);

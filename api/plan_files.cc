@@ -14,6 +14,7 @@
 #include "google/protobuf/descriptor.h"
 #include "google/protobuf/util/json_util.h"
 #include "google/protobuf/struct.pb.h"
+#include "nlohmann/json.hpp"
 #include "planner/status.h"
 #include "api/convert.h"
 
@@ -37,6 +38,38 @@ absl::Status InFile(const std::string& path, const absl::Status& s) {
   return absl::Status(s.code(), absl::StrCat(path, ": ", s.message()));
 }
 
+const google::protobuf::FieldDescriptor* FieldNamed(const google::protobuf::Descriptor& d,
+                                                    const std::string& key);
+
+// Protobuf's JSON reader takes a single value for a repeated field
+// ("allowed_up": "HEIGHT"); the format says a list. The first repeated
+// field of `d` given something else in `value`, as "path: must be a list".
+std::string FirstNonList(const nlohmann::json& value, const google::protobuf::Descriptor& d,
+                         const std::string& path) {
+  if (!value.is_object()) return "";
+  for (const auto& [key, v] : value.items()) {
+    const google::protobuf::FieldDescriptor* f = FieldNamed(d, key);
+    if (f == nullptr || v.is_null()) continue;
+    const std::string here = path.empty() ? key : absl::StrCat(path, ".", key);
+    const google::protobuf::Descriptor* m = f->message_type();
+    const bool plain_message =
+        m != nullptr && !f->is_map() && !absl::StartsWith(m->full_name(), "google.protobuf.");
+    if (f->is_repeated() && !f->is_map()) {
+      if (!v.is_array()) return absl::StrCat(here, ": must be a list, got ", v.type_name());
+      if (plain_message) {
+        for (size_t i = 0; i < v.size(); ++i) {
+          std::string bad = FirstNonList(v[i], *m, absl::StrCat(here, "[", i, "]"));
+          if (!bad.empty()) return bad;
+        }
+      }
+    } else if (plain_message) {
+      std::string bad = FirstNonList(v, *m, here);
+      if (!bad.empty()) return bad;
+    }
+  }
+  return "";
+}
+
 // ParseJson, with unknown fields ignored or not.
 absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore_unknown,
                    google::protobuf::Message* message) {
@@ -53,6 +86,17 @@ absl::Status Parse(absl::string_view json, absl::string_view source, bool ignore
     if (absl::StartsWith(what, ": ")) what = what.substr(2);
     return absl::InvalidArgumentError(absl::StrCat(
         source, ": not a valid ", message->GetDescriptor()->full_name(), " (JSON): ", what));
+  }
+  // Protobuf accepted it, so it is JSON; the Struct type has no lists to check.
+  if (!absl::StartsWith(message->GetDescriptor()->full_name(), "google.protobuf.")) {
+    const nlohmann::json doc = nlohmann::json::parse(json.begin(), json.end(), nullptr,
+                                                     /*allow_exceptions=*/false);
+    const std::string bad = FirstNonList(doc, *message->GetDescriptor(), "");
+    if (!bad.empty()) {
+      message->Clear();
+      return absl::InvalidArgumentError(absl::StrCat(
+          source, ": not a valid ", message->GetDescriptor()->full_name(), " (JSON): ", bad));
+    }
   }
   return absl::OkStatus();
 }

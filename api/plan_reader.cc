@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdlib>
+#include <vector>
 #include <string>
 
 #include "absl/strings/str_cat.h"
@@ -29,8 +30,30 @@ absl::StatusOr<int64_t> ReadMm(double v, const std::string& field, bool extent) 
 
 absl::StatusOr<PlanBoxes> ReadPlanBoxes(const v1::Plan& plan, absl::string_view prefix) {
   const int n = plan.placements_size();
-  bool all_zero = true;
-  for (const v1::Placement& p : plan.placements()) all_zero &= p.seq() == 0;
+  // seq 0 = list order: the placements numbered 0 take the numbers the
+  // others leave free, in list order.
+  std::vector<int> seq(n, 0);
+  {
+    std::vector<bool> used(n + 1, false);
+    for (int i = 0; i < n; ++i) {
+      const int s = plan.placements(i).seq();
+      if (s == 0) continue;
+      if (s < 0 || s > n || used[s]) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            prefix, "placements[", i, "].seq: must be a permutation of 1..", n,
+            " (0 = list order), got ", s, s > 0 && s <= n ? " twice" : ""));
+      }
+      used[s] = true;
+      seq[i] = s;
+    }
+    int next_free = 1;
+    for (int i = 0; i < n; ++i) {
+      if (seq[i] != 0) continue;
+      while (used[next_free]) ++next_free;
+      used[next_free] = true;
+      seq[i] = next_free;
+    }
+  }
   PlanBoxes out;
   out.index_of.assign(n, -1);
   out.boxes.resize(n);
@@ -44,12 +67,7 @@ absl::StatusOr<PlanBoxes> ReadPlanBoxes(const v1::Plan& plan, absl::string_view 
     ASSIGN_OR_RETURN(b.size_x, ReadMm(p.size_x_mm(), f + ".size_x_mm", true));
     ASSIGN_OR_RETURN(b.size_y, ReadMm(p.size_y_mm(), f + ".size_y_mm", true));
     ASSIGN_OR_RETURN(b.size_z, ReadMm(p.size_z_mm(), f + ".size_z_mm", true));
-    const int k = all_zero ? i : p.seq() - 1;
-    if (k < 0 || k >= n || out.index_of[k] >= 0) {
-      return absl::InvalidArgumentError(absl::StrCat(f, ".seq: must be a permutation of 1..", n,
-                                                     " (or all 0), got ", p.seq()));
-    }
-    out.index_of[k] = i;
+    out.index_of[seq[i] - 1] = i;
   }
   return out;
 }

@@ -109,7 +109,13 @@ int Main(int argc, char** argv) {
   ro.workers = workers;
   ro.max_queued_total = 0;
   ro.max_queued_per_client = 0;
-  auto service = jobs::JobServiceImpl::Create(std::move(*store), work, ro, env);
+  // No authentication (loopback); the store requests on a pool as in palletd.
+  Authenticator auth;
+  WorkerPool store_pool(4, 256, 64, "job store request");
+  ServiceEnv service_env;
+  service_env.auth = &auth;
+  service_env.store_pool = &store_pool;
+  auto service = jobs::JobServiceImpl::Create(std::move(*store), work, ro, env, &service_env);
   if (!service.ok()) {
     std::fprintf(stderr, "jobs_bench: %s\n", service.status().ToString().c_str());
     return 1;

@@ -83,20 +83,25 @@ absl::Status JobRunner::Start() {
   return absl::OkStatus();
 }
 
+void JobRunner::StopAccepting() {
+  // stopping_ is set under claim_mu_ too: a worker checks it under claim_mu_
+  // before it claims, so every job claimed before this point is already in
+  // running_ and gets its stop request in Shutdown (a job claimed after the
+  // check would otherwise run unstopped and the join would hang).
+  absl::MutexLock cl(&claim_mu_);
+  absl::MutexLock l(&mu_);
+  stopping_ = true;
+  work_cv_.SignalAll();
+  stop_cv_.SignalAll();
+}
+
 void JobRunner::Shutdown(absl::Duration grace) {
   {
-    // stopping_ is set under claim_mu_ too: a worker checks it under claim_mu_
-    // before it claims, so every job claimed before this point is already in
-    // running_ below and gets its stop request (a job claimed after the check
-    // in Shutdown would otherwise run unstopped and the join would hang).
-    absl::MutexLock cl(&claim_mu_);
     absl::MutexLock l(&mu_);
     if (shut_down_) return;
     shut_down_ = true;
-    stopping_ = true;
-    work_cv_.SignalAll();
-    stop_cv_.SignalAll();
   }
+  StopAccepting();
   {
     absl::MutexLock l(&mu_);
     auto idle = [this]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) { return running_.empty(); };

@@ -95,6 +95,10 @@ class JobRunner {
   // starts the workers and the housekeeping thread. Call once.
   absl::Status Start();
 
+  // Refuses new submits (UNAVAILABLE) and claims no more jobs; running jobs
+  // go on. Idempotent; Shutdown does it first.
+  void StopAccepting();
+
   // Stops taking new work, waits up to `grace` for running jobs to finish,
   // then stops the rest and gives them back to the queue (QUEUED; they run
   // again at the next start). Idempotent.

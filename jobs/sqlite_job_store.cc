@@ -224,7 +224,7 @@ absl::Status SqliteJobStore::Init() {
 
   if (options_.lock) {
     const std::string lock_path = path + ".lock";
-    lock_fd_ = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    lock_fd_ = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0600);
     if (lock_fd_ < 0) {
       return absl::FailedPreconditionError(absl::StrCat(
           where, ": cannot create lock file ", lock_path, ": ", std::strerror(errno),
@@ -238,6 +238,12 @@ absl::Status SqliteJobStore::Init() {
     if (ftruncate(lock_fd_, 0) == 0) (void)!write(lock_fd_, pid.data(), pid.size());
   }
 
+  // A new store is created 0600 (it holds every client's orders); SQLite
+  // gives its -wal and -shm files the database file's mode.
+  {
+    const int fd = open(path.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0600);
+    if (fd >= 0) close(fd);
+  }
   absl::MutexLock wl(&write_mu_);
   if (sqlite3_open_v2(path.c_str(), &writer_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE,
                       nullptr) != SQLITE_OK) {

@@ -29,7 +29,8 @@ struct sqlite3;
 namespace palletplan::jobs {
 
 struct SqliteStoreOptions {
-  // The database file. Created (with its directory's permission) when absent.
+  // The database file. Created (mode 0600, as its -wal, -shm and .lock
+  // files) when absent.
   std::string path;
   // Run `PRAGMA integrity_check` at open (false: `quick_check`).
   bool full_integrity_check = true;

@@ -1,7 +1,9 @@
 #include "planner/order.h"
 
 #include <cmath>
+#include <algorithm>
 #include <set>
+#include <tuple>
 
 #include "absl/strings/str_cat.h"
 
@@ -76,9 +78,13 @@ absl::StatusOr<Order> BuildOrder(const RawOrder& raw, const OrderLimits& limits)
   order.pallet.width_mm = static_cast<int64_t>(std::floor(p.width_mm));
   order.pallet.max_load_height_mm = static_cast<int64_t>(std::floor(p.max_load_height_mm));
   order.pallet.max_load_weight_g = Grams(p.max_load_weight_kg);
-  if (order.pallet.length_mm < 1 || order.pallet.width_mm < 1 ||
-      order.pallet.max_load_height_mm < 1)
-    return absl::InvalidArgumentError("pallet: sides must be at least 1 mm");
+  for (auto [field, mm, given] :
+       {std::tuple{"pallet.length_mm", order.pallet.length_mm, p.length_mm},
+        std::tuple{"pallet.width_mm", order.pallet.width_mm, p.width_mm},
+        std::tuple{"pallet.max_load_height_mm", order.pallet.max_load_height_mm,
+                   p.max_load_height_mm}}) {
+    if (mm < 1) return Invalid(field, "must be >= 1 mm (rounded down to whole mm)", given);
+  }
 
   if (raw.items.empty()) return absl::InvalidArgumentError("items: must not be empty");
   if (static_cast<int64_t>(raw.items.size()) > limits.max_case_types)
@@ -102,6 +108,8 @@ absl::StatusOr<Order> BuildOrder(const RawOrder& raw, const OrderLimits& limits)
     if (absl::Status s = CheckMass(f + ".weight_kg", it.weight_kg, limits.max_weight_kg, false);
         !s.ok())
       return s;
+    if (Grams(it.weight_kg) < 1)
+      return Invalid(f + ".weight_kg", "must be >= 0.001 kg (masses are whole grams)", it.weight_kg);
     if (absl::Status s =
             CheckMass(f + ".max_load_on_top_kg", it.max_load_on_top_kg, 1e9, /*allow_zero=*/true);
         !s.ok())
@@ -109,9 +117,14 @@ absl::StatusOr<Order> BuildOrder(const RawOrder& raw, const OrderLimits& limits)
     if (it.quantity <= 0)
       return Invalid(f + ".quantity", "must be > 0", static_cast<double>(it.quantity));
     total += it.quantity;
-    if (total > limits.max_boxes)
+    if (total > limits.max_boxes) {
+      // The whole order's count, not the running one (quantities are > 0
+      // and below 2^31 each, so the sum cannot overflow).
+      int64_t all = 0;
+      for (const RawItem& other : raw.items) all += std::max<int64_t>(0, other.quantity);
       return absl::ResourceExhaustedError(absl::StrCat(
-          "items: at most ", limits.max_boxes, " boxes per order, got ", total, " by ", f));
+          "items: at most ", limits.max_boxes, " boxes per order, got ", all));
+    }
 
     CaseType c;
     c.sku = it.sku;

@@ -25,6 +25,8 @@ BUILD_PACKAGES=(
   libsqlite3-dev sqlite3
   nlohmann-json3-dev libcli11-dev
   python3 python3-grpcio python3-grpc-tools grpc-proto
+  openssl
+  clang-14 libclang-rt-14-dev
 )
 
 # Shared libraries of the installed binaries (Debian 12 names).

@@ -8,6 +8,7 @@ find_package(CLI11 CONFIG REQUIRED)
 
 palletplan_library(palletplan_server DIR server
   SOURCES
+    auth.cc
     call_context.cc
     job_service.cc
     job_work.cc
@@ -23,7 +24,7 @@ palletplan_library(palletplan_server DIR server
     worker_pool.cc
   PUBLIC palletplan::api palletplan::app palletplan::jobs palletplan::proto gRPC::grpc++
     gRPC::grpc++_reflection spdlog::spdlog CLI11::CLI11 Threads::Threads absl::synchronization
-  PRIVATE absl::strings absl::str_format)
+  PRIVATE absl::strings absl::str_format nlohmann_json::nlohmann_json)
 
 add_executable(palletd main.cc)
 target_link_libraries(palletd PRIVATE palletplan::server CLI11::CLI11)

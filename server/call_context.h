@@ -11,6 +11,7 @@
 #include <string>
 
 #include "absl/status/status.h"
+#include "app/caller.h"
 #include "grpcpp/server_context.h"
 #include "grpcpp/support/status.h"
 #include "planner/stop_token.h"
@@ -29,6 +30,11 @@ class CallContext {
   virtual std::optional<Clock::time_point> deadline() const = 0;
   // The client's address, for logs ("" when unknown).
   virtual std::string peer() const { return ""; }
+  // Who calls (server/auth.h): the identity the handler acts for.
+  virtual const Caller& caller() const {
+    static const Caller anonymous = AnonymousCaller();
+    return anonymous;
+  }
 };
 
 // The call's deadline on the steady clock (gRPC reports "none" as a time far

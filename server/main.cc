@@ -4,7 +4,10 @@
 //
 // Prints "palletd listening on HOST:PORT" on stdout once it serves (with the
 // port it chose when --listen has port 0). SIGTERM / SIGINT: health goes
-// NOT_SERVING, running calls get --grace-ms to finish, then palletd exits 0.
+// NOT_SERVING, queued calls are refused, running calls and jobs share
+// --grace-ms to finish, then palletd exits 0. Plaintext only on loopback
+// unless --insecure; TLS with --tls-cert/--tls-key, mTLS with --client-ca,
+// bearer tokens with --clients-file (server/auth.h).
 // Exit codes: 0 clean shutdown, 1 cannot start, 2 bad flags.
 #include <csignal>
 #include <cstdio>
@@ -28,10 +31,15 @@ int main(int argc, char** argv) {
   AddNumberFlag(app, "--workers", options.workers, "worker threads running plans",
                 CLI::Range(1, 256));
   AddNumberFlag(app, "--max-concurrent-plans", options.max_concurrent_plans,
-                "plans admitted at once, running or waiting (0 = --workers)",
+                "calls admitted at once, running or queued for a worker "
+                "(0 = --workers + 16); over it RESOURCE_EXHAUSTED at once",
+                CLI::NonNegativeNumber);
+  AddNumberFlag(app, "--max-queued-per-client", options.max_queued_per_client,
+                "calls of one client queued at once (0 = half the queue)",
                 CLI::NonNegativeNumber);
   AddNumberFlag(app, "--queue-wait-ms", options.queue_wait_ms,
-                "how long a call waits for a plan slot before RESOURCE_EXHAUSTED",
+                "longest a queued call waits for a worker before RESOURCE_EXHAUSTED "
+                "(never past its deadline)",
                 CLI::Range(0, 600000));
   AddNumberFlag(app, "--plan-threads", options.plan_threads,
                 "threads of one plan's k sweep (0 = cores / workers)", CLI::NonNegativeNumber);
@@ -41,8 +49,31 @@ int main(int argc, char** argv) {
                 CLI::PositiveNumber);
   AddNumberFlag(app, "--max-message-bytes", options.max_message_bytes,
                 "largest request accepted, bytes", CLI::Range(1024, 1 << 30));
-  AddNumberFlag(app, "--grace-ms", grace_ms, "on SIGTERM, time running calls get to finish, ms",
+  AddNumberFlag(app, "--max-memory-bytes", options.max_memory_bytes,
+                "gRPC resource quota: memory of the transport's buffers",
+                CLI::Range(int64_t{16} << 20, int64_t{1} << 40));
+  AddNumberFlag(app, "--max-threads", options.max_threads,
+                "gRPC resource quota: threads of the synchronous services", CLI::Range(8, 4096));
+  AddNumberFlag(app, "--max-watch-streams", options.max_watch_streams,
+                "WatchJob streams open at once", CLI::Range(1, 1000000));
+  AddNumberFlag(app, "--grace-ms", grace_ms,
+                "on SIGTERM, time running calls and jobs get to finish (one grace for all), ms",
                 CLI::NonNegativeNumber);
+  app.add_option("--tls-cert", options.auth.tls_cert,
+                 "serve TLS with this certificate chain (PEM); needs --tls-key")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", options.auth.tls_key, "the private key of --tls-cert (PEM)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--client-ca", options.auth.client_ca,
+                 "mTLS: require client certificates that chain to this CA (PEM); the "
+                 "certificate's common name is the client")
+      ->check(CLI::ExistingFile);
+  app.add_option("--clients-file", options.auth.clients_file,
+                 "bearer tokens: JSON file of {client, role, token} (docs/FORMATS.md); "
+                 "calls without a listed token are UNAUTHENTICATED")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--insecure", options.auth.insecure,
+               "allow plaintext on an address that is not loopback (default: refused)");
   palletplan::jobs::AddJobFlags(app, &options.jobs);
   app.add_option("--log-level", options.log_level,
                  "trace, debug, info, warn, error, critical, off")

@@ -12,10 +12,10 @@ absl::Status RegisterJobService(const ServiceEnv* env, const JobServiceOptions& 
   work_env.pipeline_defaults = env->options.pipeline_defaults;
   work_env.limits = env->limits();
   ASSIGN_OR_RETURN(std::unique_ptr<JobServiceImpl> service,
-                   JobServiceImpl::Create(options, std::move(work_env)));
+                   JobServiceImpl::Create(options, std::move(work_env), env));
   JobServiceImpl* raw = service.get();
-  const std::chrono::milliseconds grace = env->options.grace_period;
-  registry->OnShutdown([raw, grace] { raw->Shutdown(grace); });
+  registry->OnShutdownBegin([raw] { raw->BeginShutdown(); });
+  registry->OnShutdown([raw](ServiceRegistry::Deadline deadline) { raw->Shutdown(deadline); });
   registry->Add(std::move(service), "palletplan.v1.JobService");
   return absl::OkStatus();
 }

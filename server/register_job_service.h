@@ -9,8 +9,9 @@
 namespace palletplan::jobs {
 
 // Opens the job store and starts the job workers (see
-// JobServiceImpl::Create), registers the service and a shutdown hook that
-// gives running jobs env->options.grace_period, then re-queues them. Does
+// JobServiceImpl::Create), registers the service and its shutdown hooks: at
+// the start of a shutdown it refuses new jobs and ends the watches; running
+// jobs then get what is left of the one grace period, and are re-queued. Does
 // nothing when !options.enabled or options.store_path is empty. Errors: the
 // store's (palletd does not start).
 // REQUIRES: `env` outlives the registry's services.

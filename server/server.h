@@ -33,20 +33,27 @@ class PalletServer {
   int port() const { return port_; }
   // "host:port" actually bound (port 0 replaced by the chosen one).
   std::string address() const { return address_; }
-  // Plans / replays admitted to the worker pool right now.
+  // Plans / replays admitted to the worker pool right now (running or
+  // queued), and running.
   int plans_in_flight() const { return pool_->admitted(); }
+  int plans_running() const { return pool_->running(); }
   const ServerOptions& options() const { return env_.options; }
 
-  // Health NOT_SERVING, new plans refused, running calls get `grace` to
-  // finish and are then cancelled (their planners stop within 100 ms);
-  // returns when every call has ended.
+  // One grace period for everything: health NOT_SERVING at once (and
+  // visible to health checks during the grace), queued calls UNAVAILABLE at
+  // once, new calls and jobs refused (UNAVAILABLE), watches ended; running
+  // calls and running jobs then have `grace` to finish, after which the calls
+  // are cancelled (their work stops within 100 ms) and the jobs re-queued.
+  // Returns when every call and job has ended.
   void Shutdown(std::chrono::milliseconds grace);
 
  private:
   PalletServer() = default;
 
   ServiceEnv env_;
+  Authenticator auth_;
   std::unique_ptr<WorkerPool> pool_;
+  std::unique_ptr<WorkerPool> store_pool_;
   ServiceRegistry registry_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;

@@ -28,30 +28,40 @@ class EnvService : public Base {
   const ServiceEnv* env_;
 };
 
-// One callback method: Serve(...) of the handler named Handle<Method>.
-#define PALLETPLAN_UNARY_METHOD(Method, Request, Response)                                   \
+// One raw callback method: Serve(...) of the handler named Handle<Method>,
+// on the plan pool; `what` is the work a deadline stops ("planning").
+#define PALLETPLAN_UNARY_METHOD(Method, Request, Response, what)                            \
   grpc::ServerUnaryReactor* Method(grpc::CallbackServerContext* context,                   \
-                                   const Request* request, Response* response) override {  \
-    return Serve(#Method, env(), context, request, response, Handle##Method);              \
+                                   const grpc::ByteBuffer* request,                        \
+                                   grpc::ByteBuffer* response) override {                  \
+    return Serve<Request, Response>({#Method, what, env().pool}, env(), context, request,   \
+                                    response, Handle##Method);                             \
   }
 
-class PalletService final : public EnvService<v1::PalletService::CallbackService> {
+using PalletBase = v1::PalletService::WithRawCallbackMethod_PlanPallet<
+    v1::PalletService::WithRawCallbackMethod_VerifyPlan<v1::PalletService::Service>>;
+class PalletService final : public EnvService<PalletBase> {
  public:
   using EnvService::EnvService;
-  PALLETPLAN_UNARY_METHOD(PlanPallet, v1::PlanPalletRequest, v1::PlanPalletResponse)
-  PALLETPLAN_UNARY_METHOD(VerifyPlan, v1::VerifyPlanRequest, v1::VerifyPlanResponse)
+  PALLETPLAN_UNARY_METHOD(PlanPallet, v1::PlanPalletRequest, v1::PlanPalletResponse, "planning")
+  PALLETPLAN_UNARY_METHOD(VerifyPlan, v1::VerifyPlanRequest, v1::VerifyPlanResponse, "replay")
 };
 
-class SequenceService final : public EnvService<v1::SequenceService::CallbackService> {
+using SequenceBase =
+    v1::SequenceService::WithRawCallbackMethod_SequencePlan<v1::SequenceService::Service>;
+class SequenceService final : public EnvService<SequenceBase> {
  public:
   using EnvService::EnvService;
-  PALLETPLAN_UNARY_METHOD(SequencePlan, v1::SequencePlanRequest, v1::SequencePlanResponse)
+  PALLETPLAN_UNARY_METHOD(SequencePlan, v1::SequencePlanRequest, v1::SequencePlanResponse,
+                          "sequencing")
 };
 
-class TrussService final : public EnvService<v1::TrussService::CallbackService> {
+using TrussBase = v1::TrussService::WithRawCallbackMethod_PlanTruss<v1::TrussService::Service>;
+class TrussService final : public EnvService<TrussBase> {
  public:
   using EnvService::EnvService;
-  PALLETPLAN_UNARY_METHOD(PlanTruss, v1::PlanTrussRequest, v1::PlanTrussResponse)
+  PALLETPLAN_UNARY_METHOD(PlanTruss, v1::PlanTrussRequest, v1::PlanTrussResponse,
+                          "truss planning")
 };
 
 #undef PALLETPLAN_UNARY_METHOD

@@ -3,6 +3,7 @@
 // RegisterServices() in services.cc.
 #pragma once
 
+#include <chrono>
 #include <functional>
 #include <memory>
 #include <string>
@@ -16,7 +17,7 @@ namespace palletplan {
 
 // Collects the services palletd serves. Owns them; PalletServer registers
 // them with gRPC, reports each `health_name` SERVING on the health service,
-// and calls the shutdown hooks (in reverse order) after gRPC has stopped.
+// and calls the shutdown hooks when it shuts down.
 class ServiceRegistry {
  public:
   // `health_name`: the service's full name, e.g. "palletplan.v1.PalletService".
@@ -24,20 +25,31 @@ class ServiceRegistry {
     services_.push_back(std::move(service));
     health_names_.push_back(std::move(health_name));
   }
-  // Runs after gRPC's Shutdown returned (no call is running any more).
-  void OnShutdown(std::function<void()> hook) { hooks_.push_back(std::move(hook)); }
+  // Shutdown, first phase: runs at once when it begins, before the grace
+  // (stop taking work: refuse new jobs, end the watches).
+  void OnShutdownBegin(std::function<void()> hook) { begin_hooks_.push_back(std::move(hook)); }
+  // Second phase: runs (in reverse order, on a thread of its own, while the
+  // calls have their grace) with the deadline of the one grace period; it
+  // returns when its service has stopped.
+  using Deadline = std::chrono::steady_clock::time_point;
+  void OnShutdown(std::function<void(Deadline)> hook) { hooks_.push_back(std::move(hook)); }
 
   const std::vector<std::unique_ptr<grpc::Service>>& services() const { return services_; }
   const std::vector<std::string>& health_names() const { return health_names_; }
-  void RunShutdownHooks() {
-    for (auto it = hooks_.rbegin(); it != hooks_.rend(); ++it) (*it)();
+  void RunShutdownBegin() {
+    for (auto& hook : begin_hooks_) hook();
+    begin_hooks_.clear();
+  }
+  void RunShutdownHooks(Deadline deadline) {
+    for (auto it = hooks_.rbegin(); it != hooks_.rend(); ++it) (*it)(deadline);
     hooks_.clear();
   }
 
  private:
   std::vector<std::unique_ptr<grpc::Service>> services_;
   std::vector<std::string> health_names_;
-  std::vector<std::function<void()>> hooks_;
+  std::vector<std::function<void()>> begin_hooks_;
+  std::vector<std::function<void(Deadline)>> hooks_;
 };
 
 // Creates every service. REQUIRES: `env` outlives the registry's services.

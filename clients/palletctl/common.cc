@@ -1,7 +1,12 @@
 #include "clients/palletctl/common.h"
 
 #include <chrono>
+#include <cstdlib>
+#include <fstream>
 #include <iostream>
+#include <sstream>
+
+#include "grpcpp/support/client_interceptor.h"
 
 #include "api/plan_files.h"
 
@@ -42,11 +47,104 @@ CLI::Validator NonNegative() {
   return NumberCheck(">= 0", [](double v) { return v >= 0; });
 }
 
+namespace {
+
+absl::StatusOr<std::string> ReadWhole(const std::string& what, const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return absl::InvalidArgumentError(what + ": cannot read " + path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Adds "authorization: Bearer <token>" to every call of the channel.
+class BearerInterceptor final : public grpc::experimental::Interceptor {
+ public:
+  explicit BearerInterceptor(const std::string* value) : value_(value) {}
+  void Intercept(grpc::experimental::InterceptorBatchMethods* methods) override {
+    if (methods->QueryInterceptionHookPoint(
+            grpc::experimental::InterceptionHookPoints::PRE_SEND_INITIAL_METADATA)) {
+      methods->GetSendInitialMetadata()->insert({"authorization", *value_});
+    }
+    methods->Proceed();
+  }
+
+ private:
+  const std::string* value_;
+};
+
+class BearerFactory final : public grpc::experimental::ClientInterceptorFactoryInterface {
+ public:
+  explicit BearerFactory(std::string token) : value_("Bearer " + std::move(token)) {}
+  grpc::experimental::Interceptor* CreateClientInterceptor(
+      grpc::experimental::ClientRpcInfo*) override {
+    return new BearerInterceptor(&value_);
+  }
+
+ private:
+  const std::string value_;  // outlives the channel's calls: the channel owns the factory
+};
+
+[[noreturn]] void ExitOnBadFile(const GlobalOptions& global, const absl::Status& status) {
+  ReportLocalError(global, "cannot set up the connection", status, kInvalidInput);
+  std::exit(kInvalidInput);
+}
+
+}  // namespace
+
+absl::StatusOr<std::string> BearerToken(const GlobalOptions& global) {
+  std::string path = global.token_file;
+  const char* env_file = std::getenv("PALLETCTL_TOKEN_FILE");
+  if (path.empty() && env_file != nullptr) path = env_file;
+  std::string token;
+  if (!path.empty()) {
+    absl::StatusOr<std::string> text = ReadWhole("--token-file", path);
+    if (!text.ok()) return text.status();
+    token = text->substr(0, text->find('\n'));
+  } else if (const char* env = std::getenv("PALLETCTL_TOKEN"); env != nullptr) {
+    token = env;
+  }
+  while (!token.empty() && (token.back() == '\r' || token.back() == ' ')) token.pop_back();
+  return token;
+}
+
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global) {
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(64 << 20);
   args.SetMaxSendMessageSize(64 << 20);
-  return grpc::CreateCustomChannel(global.server, grpc::InsecureChannelCredentials(), args);
+  std::shared_ptr<grpc::ChannelCredentials> credentials = grpc::InsecureChannelCredentials();
+  const bool tls = !global.tls_ca.empty() || !global.tls_cert.empty() ||
+                   !global.tls_key.empty() || !global.tls_server_name.empty();
+  if (tls) {
+    grpc::SslCredentialsOptions ssl;
+    if (!global.tls_ca.empty()) {
+      absl::StatusOr<std::string> ca = ReadWhole("--tls-ca", global.tls_ca);
+      if (!ca.ok()) ExitOnBadFile(global, ca.status());
+      ssl.pem_root_certs = *ca;
+    }
+    if (global.tls_cert.empty() != global.tls_key.empty()) {
+      ExitOnBadFile(global, absl::InvalidArgumentError("--tls-cert and --tls-key: give both"));
+    }
+    if (!global.tls_cert.empty()) {
+      absl::StatusOr<std::string> cert = ReadWhole("--tls-cert", global.tls_cert);
+      if (!cert.ok()) ExitOnBadFile(global, cert.status());
+      absl::StatusOr<std::string> key = ReadWhole("--tls-key", global.tls_key);
+      if (!key.ok()) ExitOnBadFile(global, key.status());
+      ssl.pem_cert_chain = *cert;
+      ssl.pem_private_key = *key;
+    }
+    if (!global.tls_server_name.empty()) {
+      args.SetSslTargetNameOverride(global.tls_server_name);
+    }
+    credentials = grpc::SslCredentials(ssl);
+  }
+  absl::StatusOr<std::string> token = BearerToken(global);
+  if (!token.ok()) ExitOnBadFile(global, token.status());
+  if (token->empty()) return grpc::CreateCustomChannel(global.server, credentials, args);
+  std::vector<std::unique_ptr<grpc::experimental::ClientInterceptorFactoryInterface>> factories;
+  factories.push_back(std::make_unique<BearerFactory>(*token));
+  return grpc::experimental::CreateCustomChannelWithInterceptors(global.server, credentials, args,
+                                                                 std::move(factories));
 }
 
 void SetDeadline(grpc::ClientContext& context, double seconds) {

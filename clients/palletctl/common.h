@@ -12,6 +12,7 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/status/status.h"
+#include "absl/status/statusor.h"
 #include "grpcpp/grpcpp.h"
 #include "nlohmann/json.hpp"
 #include "palletplan/v1/pallet.pb.h"
@@ -43,6 +44,19 @@ struct GlobalOptions {
   double deadline_s = 0;
   bool json = false;  // machine output on stdout instead of the summary
 
+  // TLS (any of these turns it on): the CA that signed palletd's certificate
+  // (empty with TLS on = the system's roots), this client's certificate and
+  // key for mTLS, and the name to check palletd's certificate for (default:
+  // the --server host).
+  std::string tls_ca;
+  std::string tls_cert;
+  std::string tls_key;
+  std::string tls_server_name;
+  // A file holding the bearer token (its first line), sent as
+  // "authorization: Bearer <token>". Never the token itself on the command
+  // line: --token-file, else $PALLETCTL_TOKEN_FILE, else $PALLETCTL_TOKEN.
+  std::string token_file;
+
   // The deadline to use for a call whose subcommand default is `default_s`.
   double DeadlineOr(double default_s) const { return deadline_s > 0 ? deadline_s : default_s; }
 };
@@ -65,8 +79,15 @@ using RegisterFn = Command (*)(CLI::App& root, const GlobalOptions& global);
 CLI::Validator Positive();
 CLI::Validator NonNegative();
 
-// A channel to `global.server` (insecure; 64 MiB message limit).
+// A channel to `global.server` (TLS when a --tls-* flag is given, else
+// plaintext; 64 MiB message limit) that sends the bearer token, if any, with
+// every call. A TLS or token file that cannot be read is reported on stderr
+// and exits palletctl with code 3 (invalid input).
 std::shared_ptr<grpc::Channel> MakeChannel(const GlobalOptions& global);
+
+// The bearer token of `global` (--token-file, $PALLETCTL_TOKEN_FILE,
+// $PALLETCTL_TOKEN), "" for none; an error for a file that cannot be read.
+absl::StatusOr<std::string> BearerToken(const GlobalOptions& global);
 
 // Sets the deadline of `context` to now + `seconds`.
 void SetDeadline(grpc::ClientContext& context, double seconds);

@@ -76,6 +76,19 @@ int Main(int argc, char** argv) {
       ->check(Positive());
   app.add_flag("--json", global.json,
                "machine output: one JSON document on stdout instead of the summary");
+  app.add_option("--tls-ca", global.tls_ca,
+                 "TLS: the CA certificate (PEM) that signed palletd's certificate")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-cert", global.tls_cert, "mTLS: this client's certificate (PEM)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-key", global.tls_key, "mTLS: the private key of --tls-cert (PEM)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-server-name", global.tls_server_name,
+                 "TLS: the name palletd's certificate must carry (default: the --server host)");
+  app.add_option("--token-file", global.token_file,
+                 "file whose first line is the bearer token (or set $PALLETCTL_TOKEN_FILE, or "
+                 "$PALLETCTL_TOKEN); never the token on the command line")
+      ->check(CLI::ExistingFile);
 
   std::vector<Command> commands;
   for (RegisterFn reg : kCommands) commands.push_back(reg(app, global));

@@ -62,3 +62,10 @@ add_test(NAME python_client_plans_and_checks_health
     --health-proto-dir /usr/share/grpc-proto
     --order ${PALLETPLAN_TEST_DATA}/server/palDay1R1.json)
 set_tests_properties(python_client_plans_and_checks_health PROPERTIES TIMEOUT 180)
+
+# Callers: tokens, TLS / mTLS with certificates made by Debian's openssl at
+# test time, job visibility, logs.
+find_program(PALLETPLAN_OPENSSL openssl REQUIRED)
+palletplan_test(security_test SOURCES security_test.cc
+  LINK palletplan::server server_test_health_proto GTest::gmock
+  DISCOVER DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)

@@ -2,7 +2,12 @@
 // gRPC; the calls themselves are tested end to end in palletd_test).
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
 #include <thread>
 
 #include "gtest/gtest.h"
@@ -14,52 +19,105 @@ namespace {
 
 using namespace std::chrono_literals;
 
-TEST(WorkerPool, AdmitsUpToCapacityThenRefusesWithResourceExhausted) {
-  WorkerPool pool(/*threads=*/1, /*capacity=*/2);
+// A task that records how it ended: "run", or the rejection's code.
+struct Outcome {
+  std::promise<std::string> ended;
+  std::future<std::string> result = ended.get_future();
+};
+WorkerPool::Task Recording(std::shared_ptr<Outcome> o, std::function<void()> body = {},
+                           std::chrono::milliseconds give_up = 10s) {
+  WorkerPool::Task t;
+  t.run = [o, body] {
+    if (body) body();
+    o->ended.set_value("run");
+  };
+  t.reject = [o](absl::Status s) {
+    o->ended.set_value(std::string(absl::StatusCodeToString(s.code())));
+  };
+  t.give_up = WorkerPool::Clock::now() + give_up;
+  return t;
+}
+
+TEST(WorkerPool, QueuesUpToCapacityThenRefusesAtOnce) {
+  WorkerPool pool(/*threads=*/1, /*capacity=*/2, /*per_client=*/2);
   std::promise<void> release;
   std::shared_future<void> gate = release.get_future().share();
-  auto first = pool.Submit([gate] { gate.wait(); }, 0ms);
-  auto second = pool.Submit([gate] { gate.wait(); }, 0ms);  // waits for the thread
-  ASSERT_TRUE(first.ok());
-  ASSERT_TRUE(second.ok());
+  auto first = std::make_shared<Outcome>();
+  auto second = std::make_shared<Outcome>();
+  ASSERT_TRUE(pool.Submit("a", Recording(first, [gate] { gate.wait(); })).ok());
+  ASSERT_TRUE(pool.Submit("a", Recording(second)).ok());  // queued behind it
   EXPECT_EQ(pool.admitted(), 2);
-  auto third = pool.Submit([] {}, 10ms);
-  ASSERT_FALSE(third.ok());
-  EXPECT_EQ(third.status().code(), absl::StatusCode::kResourceExhausted);
+  const auto t0 = WorkerPool::Clock::now();
+  const absl::Status third = pool.Submit("b", Recording(std::make_shared<Outcome>()));
+  EXPECT_EQ(third.code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_LT(WorkerPool::Clock::now() - t0, 50ms);  // never blocks the caller
   release.set_value();
-  first->get();
-  second->get();
-  EXPECT_EQ(pool.admitted(), 0);  // the slot is free once the future is ready
-  auto fourth = pool.Submit([] {}, 0ms);
-  ASSERT_TRUE(fourth.ok());
-  fourth->get();
+  EXPECT_EQ(first->result.get(), "run");
+  EXPECT_EQ(second->result.get(), "run");
+  EXPECT_TRUE(pool.WaitIdle(WorkerPool::Clock::now() + 5s));
 }
 
-TEST(WorkerPool, AWaitingSubmitGetsTheSlotThatFrees) {
-  WorkerPool pool(1, 1);
+TEST(WorkerPool, AQueuedTaskGivesUpAtItsTimeAndAtItsDeadline) {
+  WorkerPool pool(1, 4, 4);
   std::promise<void> release;
   std::shared_future<void> gate = release.get_future().share();
-  auto busy = pool.Submit([gate] { gate.wait(); }, 0ms);
-  ASSERT_TRUE(busy.ok());
-  auto waiter = std::async(std::launch::async, [&] { return pool.Submit([] {}, 10s); });
-  std::this_thread::sleep_for(20ms);
+  auto busy = std::make_shared<Outcome>();
+  ASSERT_TRUE(pool.Submit("a", Recording(busy, [gate] { gate.wait(); })).ok());
+  auto waits = std::make_shared<Outcome>();
+  ASSERT_TRUE(pool.Submit("b", Recording(waits, {}, 50ms)).ok());
+  auto late = std::make_shared<Outcome>();
+  WorkerPool::Task t = Recording(late);
+  t.deadline = WorkerPool::Clock::now() + 30ms;
+  ASSERT_TRUE(pool.Submit("c", std::move(t)).ok());
+  EXPECT_EQ(waits->result.get(), "RESOURCE_EXHAUSTED");
+  EXPECT_EQ(late->result.get(), "DEADLINE_EXCEEDED");
   release.set_value();
-  auto admitted = waiter.get();
-  ASSERT_TRUE(admitted.ok()) << admitted.status();
-  admitted->get();
+  EXPECT_EQ(busy->result.get(), "run");
 }
 
-TEST(WorkerPool, ClosedPoolIsUnavailableAndAdmittedTasksStillRun) {
-  WorkerPool pool(2, 2);
-  std::atomic<bool> ran{false};
-  auto task = pool.Submit([&] { ran = true; }, 0ms);
+TEST(WorkerPool, ClientsTakeTurnsAndOneClientCannotFillTheQueue) {
+  WorkerPool pool(1, 16, 4);
+  std::promise<void> release;
+  std::shared_future<void> gate = release.get_future().share();
+  std::mutex mu;
+  std::vector<std::string> order;
+  auto busy = std::make_shared<Outcome>();
+  ASSERT_TRUE(pool.Submit("x", Recording(busy, [gate] { gate.wait(); })).ok());
+  std::vector<std::shared_ptr<Outcome>> all;
+  auto add = [&](const std::string& client) {
+    auto o = std::make_shared<Outcome>();
+    absl::Status s = pool.Submit(client, Recording(o, [&, client] {
+      std::lock_guard<std::mutex> lock(mu);
+      order.push_back(client);
+    }));
+    if (s.ok()) all.push_back(o);  // a refused task is dropped: it never ends
+    return s;
+  };
+  for (int i = 0; i < 4; ++i) ASSERT_TRUE(add("greedy").ok());
+  EXPECT_EQ(add("greedy").code(), absl::StatusCode::kResourceExhausted);  // its share is full
+  ASSERT_TRUE(add("polite").ok());  // queued last, served second
+  release.set_value();
+  for (auto& o : all) EXPECT_EQ(o->result.get(), "run");
+  ASSERT_EQ(order.size(), 5u);
+  EXPECT_EQ(order[0], "greedy");
+  EXPECT_EQ(order[1], "polite");
+}
+
+TEST(WorkerPool, CloseRefusesTheQueuedAtOnceAndRunningTasksFinish) {
+  WorkerPool pool(1, 4, 4);
+  std::promise<void> release;
+  std::shared_future<void> gate = release.get_future().share();
+  auto running = std::make_shared<Outcome>();
+  auto queued = std::make_shared<Outcome>();
+  ASSERT_TRUE(pool.Submit("a", Recording(running, [gate] { gate.wait(); })).ok());
+  ASSERT_TRUE(pool.Submit("b", Recording(queued)).ok());
+  while (pool.running() == 0) std::this_thread::sleep_for(1ms);
   pool.Close();
-  auto refused = pool.Submit([] {}, 0ms);
-  ASSERT_FALSE(refused.ok());
-  EXPECT_EQ(refused.status().code(), absl::StatusCode::kUnavailable);
-  ASSERT_TRUE(task.ok());
-  task->get();
-  EXPECT_TRUE(ran);
+  EXPECT_EQ(queued->result.get(), "UNAVAILABLE");
+  EXPECT_EQ(pool.Submit("c", Recording(std::make_shared<Outcome>())).code(),
+            absl::StatusCode::kUnavailable);
+  release.set_value();
+  EXPECT_EQ(running->result.get(), "run");
 }
 
 // Work that runs until its token says stop; returns why it stopped.

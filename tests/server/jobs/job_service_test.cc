@@ -59,7 +59,11 @@ class JobServiceTest : public ::testing::Test {
     JobRunnerOptions ro;
     ro.workers = 1;
     ro.worker_id = "test";
-    auto service = JobServiceImpl::Create(std::move(*store), std::move(work), ro, env);
+    service_env_.options.max_watch_streams = max_watch_streams_;
+    service_env_.auth = &auth_;
+    service_env_.store_pool = &store_pool_;
+    auto service =
+        JobServiceImpl::Create(std::move(*store), std::move(work), ro, env, &service_env_);
     ASSERT_TRUE(service.ok()) << service.status();
     service_ = std::move(*service);
     grpc::ServerBuilder builder;
@@ -129,6 +133,10 @@ class JobServiceTest : public ::testing::Test {
 
   TempDir dir_;
   absl::Notification planning_seen_;
+  int max_watch_streams_ = 2000;
+  ServiceEnv service_env_;
+  Authenticator auth_;
+  WorkerPool store_pool_{2, 256, 64, "job store request"};
   std::unique_ptr<JobServiceImpl> service_;
   std::unique_ptr<grpc::Server> server_;
   std::unique_ptr<v1::JobService::Stub> stub_;
@@ -186,7 +194,7 @@ TEST_F(JobServiceTest, IdempotencyOverTheWire) {
   EXPECT_EQ(a.job().state(), v1::JOB_QUEUED);
   EXPECT_EQ(a.job().kind(), v1::JOB_KIND_PALLET);
   EXPECT_EQ(a.job().order_id(), "o1");
-  EXPECT_THAT(a.job().client_id(), HasSubstr("127.0.0.1"));
+  EXPECT_THAT(a.job().client_id(), HasSubstr("127.0.0.1"));  // no authentication: the host
 }
 
 TEST_F(JobServiceTest, WatchEndsWithTheFinalStateAndTheResultIsKept) {
