@@ -10,6 +10,22 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(PALLETPLAN_BUILD_TESTS "Build the test suite" ON)
+# Sanitizers for the whole build (a build directory of its own):
+# "address,undefined" (scripts/test.sh --sanitize) or "thread"
+# (scripts/test.sh --tsan).
+set(PALLETPLAN_SANITIZE "" CACHE STRING "-fsanitize= list for every target, empty = none")
+# libFuzzer targets (fuzz/, clang only; scripts/fuzz.sh): every library is
+# instrumented for coverage under ASan + UBSan.
+option(PALLETPLAN_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(PALLETPLAN_FUZZ)
+  set(PALLETPLAN_SANITIZE "address,undefined")
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+if(PALLETPLAN_SANITIZE)
+  add_compile_options(-fsanitize=${PALLETPLAN_SANITIZE} -fno-omit-frame-pointer
+                      -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=${PALLETPLAN_SANITIZE})
+endif()
 
 # Every dependency is a Debian package (scripts/install-deps.sh installs them).
 find_package(absl CONFIG REQUIRED)
@@ -41,6 +57,9 @@ add_subdirectory(api)      # proto <-> domain, files, request checks, option fla
 add_subdirectory(server)   # palletd: gRPC adapters over app/
 add_subdirectory(clients)  # palletctl
 add_subdirectory(bench)    # benchmark programs
+if(PALLETPLAN_FUZZ)
+  add_subdirectory(fuzz)   # libFuzzer targets
+endif()
 
 if(PALLETPLAN_BUILD_TESTS)
   enable_testing()

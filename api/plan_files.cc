@@ -189,6 +189,11 @@ absl::Status ParseJson(absl::string_view json, absl::string_view source,
 
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan) {
   ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
+  return ParseForeignPlan(text, path, plan);
+}
+
+absl::StatusOr<std::string> ParseForeignPlan(absl::string_view text, const std::string& path,
+                                             v1::Plan* plan) {
   const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
   if (strict.ok()) return std::string();
   if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;

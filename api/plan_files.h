@@ -46,6 +46,9 @@ absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Mess
 // protobuf reads them. A file with unknown keys that also gives a key twice or
 // nests deeper than 32 levels is an error (it cannot be checked).
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
+// The same for a plan's text; `source` names it in errors.
+absl::StatusOr<std::string> ParseForeignPlan(absl::string_view text, const std::string& source,
+                                             v1::Plan* plan);
 
 // An order file with its options.
 absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path);

@@ -384,6 +384,56 @@ TEST(ConvertPlan, PlacementsAreSortedBySeq) {
   EXPECT_EQ(plan->placements[1].box.x, 0);
 }
 
+// Issue 20: one seq 0 among numbered placements is its list position's
+// free number (the proto: 0 = list order), not an error.
+TEST(ConvertPlan, ASeqZeroAmongNumberedPlacementsTakesTheFreeNumber) {
+  const Order order = OneItemOrder();
+  v1::Plan p = OnePlacement("A", 400, 300, 250);
+  for (int i = 1; i < 3; ++i) {
+    v1::Placement* q = p.add_placements();
+    *q = p.placements(0);
+    q->set_x_mm(400 * i);
+  }
+  p.mutable_placements(0)->set_seq(3);
+  p.mutable_placements(1)->set_seq(0);  // takes 1, the first free number
+  p.mutable_placements(2)->set_seq(2);
+  absl::StatusOr<Plan> plan = FromProto(p, order);
+  ASSERT_TRUE(plan.ok()) << plan.status();
+  EXPECT_EQ(plan->placements[0].box.x, 400);  // seq 1
+  EXPECT_EQ(plan->placements[1].box.x, 800);  // seq 2
+  EXPECT_EQ(plan->placements[2].box.x, 0);    // seq 3
+}
+
+// Issue 20, item 9: the small validation gaps, each naming its field.
+TEST(ConvertOrder, TheSmallGapsAreClosedNamingTheField) {
+  {
+    v1::PlanPalletRequest r = OneItemRequest();
+    r.mutable_items(0)->set_weight_kg(1e-9);  // 0 g after rounding
+    const absl::StatusOr<Order> o = BuildOrder(FromProto(r));
+    ASSERT_FALSE(o.ok());
+    EXPECT_THAT(o.status().message(), HasSubstr("items[0].weight_kg: must be >= 0.001 kg"));
+  }
+  {
+    v1::PlanPalletRequest r = OneItemRequest();
+    r.mutable_pallet()->set_max_load_height_mm(0.5);
+    const absl::StatusOr<Order> o = BuildOrder(FromProto(r));
+    ASSERT_FALSE(o.ok());
+    EXPECT_THAT(o.status().message(), HasSubstr("pallet.max_load_height_mm: must be >= 1 mm"));
+    EXPECT_THAT(o.status().message(), HasSubstr("got 0.5"));
+  }
+  {
+    v1::PlanPalletRequest r = OneItemRequest();
+    r.mutable_items(0)->set_quantity(8000);
+    *r.add_items() = r.items(0);
+    r.mutable_items(1)->set_sku("B");
+    r.mutable_items(1)->set_quantity(12000);
+    const absl::StatusOr<Order> o = BuildOrder(FromProto(r));
+    ASSERT_FALSE(o.ok());
+    EXPECT_EQ(o.status().code(), absl::StatusCode::kResourceExhausted);
+    EXPECT_THAT(o.status().message(), HasSubstr("got 20000"));  // the order's total
+  }
+}
+
 TEST(ConvertReport, RoundTrip) {
   physics::StabilityReport r;
   r.verdict = physics::Verdict::kUnstable;

@@ -264,6 +264,27 @@ TEST(PlanFiles, UnknownEnumNameIsRejected) {
   std::remove(path.c_str());
 }
 
+// Issue 20: protobuf's JSON reader takes one value for a list; the format
+// says a list, so the reader refuses it naming the field.
+TEST(PlanFiles, ASingleValueWhereTheFormatSaysAListIsRejected) {
+  v1::PlanPalletRequest order;
+  const absl::Status s = ParseJson(
+      R"({"pallet": {"length_mm": 1200, "width_mm": 800, "max_load_height_mm": 1500},
+          "items": [{"sku": "A", "length_mm": 400, "width_mm": 300, "height_mm": 250,
+                     "weight_kg": 8, "quantity": 1, "allowed_up": "HEIGHT"}]})",
+      "order.json", &order);
+  ASSERT_FALSE(s.ok());
+  EXPECT_THAT(s.message(), HasSubstr("items[0].allowed_up: must be a list"));
+  const absl::Status items = ParseJson(
+      R"({"pallet": {"length_mm": 1200, "width_mm": 800, "max_load_height_mm": 1500},
+          "items": {"sku": "A"}})",
+      "order.json", &order);
+  EXPECT_THAT(items.message(), HasSubstr("items: must be a list"));
+  EXPECT_TRUE(ParseJson(R"({"pallet": {"length_mm": 1}, "items": [{"allowed_up": ["HEIGHT"]}]})",
+                        "order.json", &order)
+                  .ok());
+}
+
 TEST(PlanFiles, MalformedJsonAndMissingFile) {
   const std::string path = WriteText("broken.json", R"({"order_id": )");
   absl::StatusOr<RawOrder> raw = ReadOrderFile(path);

@@ -2,6 +2,7 @@
 
 #include <signal.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -70,6 +71,12 @@ TEST_F(SqliteJobStoreTest, CreatedOnFirstOpenInWalMode) {
   EXPECT_TRUE(std::filesystem::exists(path_));
   EXPECT_EQ(Query("PRAGMA journal_mode"), "wal");
   EXPECT_EQ(Query("SELECT value FROM palletplan_meta WHERE key = 'schema_version'"), "1");
+  // It holds every client's orders: the owner's alone (issue 20).
+  for (const std::string& file : {path_, path_ + "-wal", path_ + ".lock"}) {
+    struct stat st {};
+    ASSERT_EQ(stat(file.c_str(), &st), 0) << file;
+    EXPECT_EQ(st.st_mode & 0777, 0600u) << file;
+  }
 }
 
 TEST_F(SqliteJobStoreTest, AcceptedJobSurvivesReopen) {

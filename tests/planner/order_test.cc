@@ -89,7 +89,8 @@ TEST(BuildOrder, TooManyBoxesIsResourceExhausted) {
   absl::StatusOr<Order> o = BuildOrder(m.raw, limits);
   ASSERT_FALSE(o.ok());
   EXPECT_EQ(o.status().code(), absl::StatusCode::kResourceExhausted);
-  EXPECT_NE(o.status().message().find("items[1]"), std::string::npos);
+  // The order's total, not the running count where it passed the limit.
+  EXPECT_NE(o.status().message().find("got 60"), std::string::npos) << o.status();
 }
 
 TEST(BuildOrder, LyingDownAllowedMakesALongCaseFit) {

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <fstream>
 #include <future>
 #include <regex>
 #include <string>
@@ -60,6 +61,7 @@ class Palletd {
     return buf;
   }
   void Signal(int sig) { kill(pid_, sig); }
+  pid_t pid() const { return pid_; }
   // Exit status, or -1 if it did not exit within `timeout`.
   int Wait(std::chrono::milliseconds timeout) {
     const Clock::time_point give_up = Clock::now() + timeout;
@@ -122,14 +124,68 @@ TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
   EXPECT_FALSE(call.get().ok());
 }
 
+// palletd's peak resident memory (VmHWM), MiB; -1 if unknown.
+double PeakRssMiB(pid_t pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  for (std::string line; std::getline(status, line);) {
+    if (line.rfind("VmHWM:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
+  }
+  return -1;
+}
+
+// Issue 20: a request far over the message limit must not make palletd hold
+// it: the resource quota bounds what the transport buffers. The bound
+// asserted: 200 MiB peak for a 512 MiB message with a 64 MiB quota (it was
+// 1,005 MB for 1 GB before).
+TEST(PalletdProcess, AnOversizeMessageDoesNotRaiseThePeakMemoryPastTheQuota) {
+  Palletd palletd({"--listen", "127.0.0.1:0", "--log-level", "warn", "--no-jobs",
+                   "--max-memory-bytes", std::to_string(64 << 20)});
+  std::smatch m;
+  const std::string line = palletd.ReadLine();
+  ASSERT_TRUE(std::regex_search(line, m, std::regex(R"(:(\d+)\n$)"))) << line;
+  grpc::ChannelArguments args;
+  args.SetMaxSendMessageSize(1 << 30);
+  auto stub = v1::PalletService::NewStub(grpc::CreateCustomChannel(
+      "127.0.0.1:" + std::string(m[1]), grpc::InsecureChannelCredentials(), args));
+  const double before = PeakRssMiB(palletd.pid());
+  v1::PlanPalletRequest request = SlowOrder();
+  request.GetReflection()->MutableUnknownFields(&request)->AddLengthDelimited(
+      999, std::string(512 << 20, 'x'));
+  grpc::ClientContext context;
+  context.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(60));
+  v1::PlanPalletResponse response;
+  const grpc::Status status = stub->PlanPallet(&context, request, &response);
+  EXPECT_FALSE(status.ok());
+  const double peak = PeakRssMiB(palletd.pid());
+  std::printf("[ measure  ] palletd peak RSS %.0f MiB before, %.0f MiB after a 512 MiB request "
+              "(%s: %s)\n",
+              before, peak, status.ok() ? "OK" : "refused", status.error_message().c_str());
+  EXPECT_LT(peak, 200);
+  // And it still serves.
+  grpc::ClientContext again;
+  again.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+  v1::PlanPalletRequest small = SlowOrder();
+  small.mutable_options()->set_time_limit_s(0.2);
+  EXPECT_TRUE(stub->PlanPallet(&again, small, &response).ok());
+}
+
 TEST(PalletdProcess, BadFlagsExitWithCode2AndAnUnbindableAddressWith1) {
   {
     Palletd palletd({"--workers", "0"});
     EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 2);
   }
   {
-    Palletd palletd({"--listen", "256.1.1.1:0", "--log-level", "off", "--no-jobs"});
+    Palletd palletd({"--listen", "256.1.1.1:0", "--insecure", "--log-level", "off", "--no-jobs"});
     EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 1);
+  }
+  {
+    // Plaintext off loopback without --insecure is a bad command line.
+    Palletd palletd({"--listen", "0.0.0.0:0", "--log-level", "off", "--no-jobs"});
+    EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 2);
+  }
+  {
+    Palletd palletd({"--listen", "127.0.0.1:0", "--tls-key", "/nonexistent", "--no-jobs"});
+    EXPECT_EQ(palletd.Wait(std::chrono::seconds(10)), 2);
   }
 }
 

@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -436,29 +437,107 @@ TEST_F(PalletdTest, TimeLimitReturnsTheBestPlanSoFarMarkedStopped) {
   EXPECT_NE(response.plan().verification().verdict(), v1::STABLE);
 }
 
-TEST_F(PalletdTest, OverTheConcurrencyBoundACallGetsResourceExhausted) {
+// Waits until `n` plans run on the server.
+#define WAIT_RUNNING(n)                                                               \
+  do {                                                                                \
+    const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);         \
+    while (server_->plans_running() < (n) && Clock::now() < give_up) {                \
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));                      \
+    }                                                                                 \
+    ASSERT_EQ(server_->plans_running(), (n));                                         \
+  } while (0)
+
+TEST_F(PalletdTest, OverTheAdmissionBoundACallGetsResourceExhaustedAtOnce) {
   ServerOptions o = Options();
   o.workers = 1;
-  o.max_concurrent_plans = 1;
-  o.queue_wait_ms = 50;
+  o.max_concurrent_plans = 1;  // no queue
   StartServer(o);
   grpc::ClientContext context;
   v1::PlanPalletResponse slow_response;
   auto slow = std::async(std::launch::async, [&] {
     return stub_->PlanPallet(&context, SlowOrder(), &slow_response);
   });
-  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
-  while (server_->plans_in_flight() == 0 && Clock::now() < give_up) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  WAIT_RUNNING(1);
   v1::PlanPalletResponse response;
+  const Clock::time_point start = Clock::now();
   const grpc::Status status = Plan(TinyOrder(), &response);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
-  EXPECT_THAT(status.error_message(), HasSubstr("plan slots busy"));
+  EXPECT_THAT(status.error_message(), HasSubstr("palletd is full"));
+  EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(500));  // not after a wait
   context.TryCancel();
   slow.get();
   WaitIdle();
   EXPECT_TRUE(Plan(TinyOrder(), &response).ok());
+}
+
+// Issue 20: calls queue for a worker (fair between clients) instead of
+// failing after 100 ms; a queued call gives up at the queue wait or its
+// deadline.
+TEST_F(PalletdTest, CallsQueueForAWorkerAndGiveUpAtTheQueueWaitOrTheirDeadline) {
+  ServerOptions o = Options();
+  o.workers = 1;
+  o.max_concurrent_plans = 8;
+  o.queue_wait_ms = 400;
+  StartServer(o);
+  // Three quick calls at once on one worker: all served.
+  {
+    std::vector<std::future<grpc::Status>> calls;
+    std::vector<v1::PlanPalletResponse> out(3);
+    for (int i = 0; i < 3; ++i) {
+      calls.push_back(std::async(std::launch::async, [&, i] { return Plan(TinyOrder(), &out[i]); }));
+    }
+    for (auto& c : calls) EXPECT_TRUE(c.get().ok());
+  }
+  WaitIdle();  // a worker counts its call until just after the answer
+  grpc::ClientContext context;
+  v1::PlanPalletResponse slow_response;
+  auto slow = std::async(std::launch::async, [&] {
+    return stub_->PlanPallet(&context, SlowOrder(), &slow_response);
+  });
+  WAIT_RUNNING(1);
+  v1::PlanPalletResponse response;
+  Clock::time_point start = Clock::now();
+  grpc::Status status = Plan(TinyOrder(), &response);  // waits 400 ms, then gives up
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(status.error_message(), HasSubstr("no worker free for"));
+  EXPECT_GE(Clock::now() - start, std::chrono::milliseconds(350));
+  start = Clock::now();
+  status = Plan(TinyOrder(), &response, std::chrono::milliseconds(150));
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  context.TryCancel();
+  slow.get();
+  WaitIdle();
+}
+
+// Issue 20: one grace for everything, NOT_SERVING first and visible to a
+// health check during the grace, queued calls refused at once.
+TEST_F(PalletdTest, ShutdownRefusesQueuedCallsAtOnceAndShowsNotServingDuringTheGrace) {
+  ServerOptions o = Options();
+  o.workers = 1;
+  o.max_concurrent_plans = 4;
+  StartServer(o);
+  v1::PlanPalletResponse running_response, queued_response;
+  auto running = std::async(std::launch::async, [&] { return Plan(SlowOrder(), &running_response); });
+  WAIT_RUNNING(1);
+  auto queued = std::async(std::launch::async, [&] { return Plan(TinyOrder(), &queued_response); });
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(5);
+  while (server_->plans_in_flight() < 2 && Clock::now() < give_up) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  ASSERT_EQ(server_->plans_in_flight(), 2);
+  const Clock::time_point start = Clock::now();
+  auto shutdown = std::async(std::launch::async,
+                             [&] { server_->Shutdown(std::chrono::milliseconds(1000)); });
+  const grpc::Status refused = queued.get();
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::UNAVAILABLE);
+  EXPECT_LT(Clock::now() - start, std::chrono::milliseconds(300));
+  EXPECT_EQ(Health(""), HealthResponse::NOT_SERVING);  // a new check, during the grace
+  v1::PlanPalletResponse late;
+  EXPECT_EQ(Plan(TinyOrder(), &late).error_code(), grpc::StatusCode::UNAVAILABLE);
+  shutdown.get();
+  const auto took = Clock::now() - start;
+  EXPECT_LT(took, std::chrono::milliseconds(1000 + 600));
+  EXPECT_FALSE(running.get().ok());  // cancelled at the end of the grace
 }
 
 // ---- Health and reflection.
