@@ -28,10 +28,17 @@ target_link_libraries(truss_bench PRIVATE palletplan::bench_lib CLI11::CLI11)
 
 # Service load: concurrent PlanPallet clients against a palletd it starts.
 add_executable(load_bench load_bench.cc)
+# palletctl_lib: the grpc.health.v1 client stubs (the health probe).
 target_link_libraries(load_bench PRIVATE palletplan::api palletplan::proto gRPC::grpc++
-  CLI11::CLI11)
+  CLI11::CLI11 palletplan::palletctl_lib)
 target_compile_definitions(load_bench PRIVATE PALLETD_PATH="$<TARGET_FILE:palletd>")
 add_dependencies(load_bench palletd)
+
+# Many WatchJob streams on one palletd (in process): health latency and
+# threads. palletctl_lib: the grpc.health.v1 client stubs.
+add_executable(watch_bench watch_bench.cc)
+target_link_libraries(watch_bench PRIVATE palletplan::server palletplan::test_headers
+  palletplan::palletctl_lib CLI11::CLI11)
 
 # Durable jobs: submit latency and sustained jobs/s (in-process JobService).
 add_executable(jobs_bench jobs_bench.cc)

@@ -2,7 +2,7 @@
 //
 //   load_bench ORDER.json... [--clients 4] [--duration 60] [--server ADDR]
 //              [--k-max 6] [--transport-test] [--palletd PATH]
-//              [--palletd-args='--workers 2']
+//              [--palletd-args='--workers 2'] [--flood 16]
 //
 // Without --server it starts palletd itself (`--listen 127.0.0.1:0` plus
 // --palletd-args), reads the port it prints, and stops it at the end.
@@ -11,10 +11,21 @@
 // finishes. Every call has a deadline (--deadline); after RESOURCE_EXHAUSTED
 // a client pauses --backoff-ms before its next call.
 //
-// Prints the planner options used, calls by status, verdicts, throughput
-// (plans/s) and latency percentiles of the successful calls. Exit code: 0
-// when no call failed with anything but RESOURCE_EXHAUSTED, 1 otherwise,
-// 2 on bad arguments or a palletd that does not start.
+// --flood N adds one flooding client: N threads on one more channel (one
+// connection, so one client of palletd's fair queue), each calling as fast
+// as it is answered. Its calls are reported apart from the other clients'.
+//
+// Meanwhile a probe asks grpc.health.v1 every --health-every-ms with a
+// --health-deadline-ms deadline (the Docker HEALTHCHECK's question, tighter).
+//
+// Prints the planner options used, calls by status (with the share of
+// RESOURCE_EXHAUSTED), verdicts, OK calls and latency per client (fairness),
+// throughput (plans/s), latency percentiles of the successful calls (of the
+// clients, and of the flooder apart) and the health
+// probe's answers and latencies. Exit code: 0 when no call failed with
+// anything but RESOURCE_EXHAUSTED or DEADLINE_EXCEEDED and every health
+// probe answered SERVING in time, 1 otherwise, 2 on bad arguments or a
+// palletd that does not start.
 #include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
@@ -25,10 +36,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <regex>
 #include <sstream>
@@ -41,6 +54,7 @@
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "planner/pallet_planner.h"
 #include "api/plan_files.h"
+#include "grpc/health/v1/health.grpc.pb.h"
 
 extern char** environ;
 
@@ -51,6 +65,7 @@ namespace v1 = palletplan::v1;
 using Clock = std::chrono::steady_clock;
 
 struct CallRecord {
+  int client = 0;  // -1: the flooding client
   grpc::StatusCode code = grpc::StatusCode::OK;
   double seconds = 0;
   v1::Verdict verdict = v1::NOT_RUN;
@@ -181,6 +196,9 @@ int Main(int argc, char** argv) {
   bool transport_test = false;
   bool verify = true;
   int backoff_ms = 50;
+  int health_every_ms = 500;
+  int health_deadline_ms = 100;
+  int flood = 0;
   app.add_option("orders", order_paths, "order files (PlanPalletRequest JSON)")->required();
   app.add_option("--clients", clients, "concurrent clients")->capture_default_str()
       ->check(CLI::Range(1, 256));
@@ -191,9 +209,17 @@ int Main(int argc, char** argv) {
   app.add_option("--backoff-ms", backoff_ms,
                  "pause of a client after RESOURCE_EXHAUSTED, ms")->capture_default_str()
       ->check(CLI::Range(0, 60000));
+  app.add_option("--health-every-ms", health_every_ms, "health probe interval, ms")
+      ->capture_default_str()->check(CLI::Range(10, 60000));
+  app.add_option("--health-deadline-ms", health_deadline_ms, "health probe deadline, ms")
+      ->capture_default_str()->check(CLI::Range(1, 60000));
+  app.add_option("--flood", flood,
+                 "threads of one more client that floods (one channel); 0 = none")
+      ->capture_default_str()->check(CLI::Range(0, 256));
   app.add_option("--server", server, "palletd to load (default: start one)");
   app.add_option("--palletd", palletd_path, "palletd binary to start")->capture_default_str();
-  app.add_option("--k-max", k_max, "options.k_max of every request (overrides the files)")
+  app.add_option("--k-max", k_max,
+                 "options.k_max of every request (overrides the files; 0 = as the files say)")
       ->capture_default_str();
   app.add_flag("--transport-test,!--no-transport-test", transport_test,
                "options.replay.transport_test of every request (default off)");
@@ -217,7 +243,7 @@ int Main(int argc, char** argv) {
       std::cerr << "load_bench: " << order.status() << "\n";
       return 2;
     }
-    order->mutable_options()->set_k_max(k_max);
+    if (k_max > 0) order->mutable_options()->set_k_max(k_max);
     order->mutable_options()->set_verify(verify);
     order->mutable_options()->mutable_replay()->set_transport_test(transport_test);
     for (const v1::Item& item : order->items()) boxes_in_orders += item.quantity();
@@ -239,17 +265,23 @@ int Main(int argc, char** argv) {
     server = "127.0.0.1:" + std::to_string(palletd.port());
   }
 
-  std::printf("server %s%s, %d clients, %.0f s, %zu orders (%d boxes in all)\n",
+  std::printf("server %s%s, %d clients%s, %.0f s, %zu orders (%d boxes in all)\n",
               server.c_str(), palletd.port() ? " (started by load_bench)" : "", clients,
+              flood > 0 ? (" + 1 flooding client of " + std::to_string(flood) + " threads").c_str()
+                        : "",
               duration_s, orders.size(), boxes_in_orders);
-  BeamSearchParams sweep;  // the planner's default step, with this k_max
-  sweep.k_max = k_max;
-  std::string ks;
-  for (int k : SweepKs(SanitizeParams(sweep))) ks += (ks.empty() ? "" : ", ") + std::to_string(k);
-  std::printf("planner options: k_max=%d (sweep k = %s), verify=%s, "
-              "transport_test=%s, other options default; deadline %.0f s per call, "
+  std::string k_text = "as in the order files";
+  if (k_max > 0) {
+    BeamSearchParams sweep;  // the planner's default step, with this k_max
+    sweep.k_max = k_max;
+    std::string ks;
+    for (int k : SweepKs(SanitizeParams(sweep))) ks += (ks.empty() ? "" : ", ") + std::to_string(k);
+    k_text = std::to_string(k_max) + " (sweep k = " + ks + ")";
+  }
+  std::printf("planner options: k_max=%s, verify=%s, "
+              "transport_test=%s, other options as in the files; deadline %.0f s per call, "
               "%d ms back-off after RESOURCE_EXHAUSTED\n",
-              k_max, ks.c_str(), verify ? "on" : "off", transport_test ? "on" : "off", deadline_s,
+              k_text.c_str(), verify ? "on" : "off", transport_test ? "on" : "off", deadline_s,
               backoff_ms);
   std::fflush(stdout);
 
@@ -258,79 +290,157 @@ int Main(int argc, char** argv) {
   const auto start = Clock::now();
   const auto stop_at = start + std::chrono::duration_cast<Clock::duration>(
                                    std::chrono::duration<double>(duration_s));
+  auto make_stub = [&](int channel_id) {
+    grpc::ChannelArguments args;
+    args.SetMaxReceiveMessageSize(64 << 20);
+    args.SetInt("palletplan.load_bench_client", channel_id);  // a channel of its own
+    return std::shared_ptr<v1::PalletService::Stub>(v1::PalletService::NewStub(
+        grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), args)));
+  };
+  // One client's calls, one after the other, until the duration is over.
+  auto run_client = [&](int client, size_t first_order,
+                        std::shared_ptr<v1::PalletService::Stub> stub) {
+    for (size_t i = first_order; Clock::now() < stop_at; i += 1) {
+      const v1::PlanPalletRequest& order = orders[i % orders.size()];
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() +
+                           std::chrono::duration_cast<std::chrono::system_clock::duration>(
+                               std::chrono::duration<double>(deadline_s)));
+      v1::PlanPalletResponse response;
+      const auto t0 = Clock::now();
+      const grpc::Status status = stub->PlanPallet(&context, order, &response);
+      CallRecord r;
+      r.client = client;
+      r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      r.code = status.error_code();
+      r.message = status.error_message();
+      if (status.ok()) {
+        r.verdict = response.plan().verification().verdict();
+        r.boxes_stacked = response.plan().metrics().boxes_stacked();
+      }
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        records.push_back(std::move(r));
+      }
+      if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(backoff_ms));
+      }
+    }
+  };
   std::vector<std::thread> threads;
   for (int c = 0; c < clients; ++c) {
-    threads.emplace_back([&, c] {
-      grpc::ChannelArguments args;
-      args.SetMaxReceiveMessageSize(64 << 20);
-      args.SetInt("palletplan.load_bench_client", c);  // a channel of its own
-      auto stub = v1::PalletService::NewStub(
-          grpc::CreateCustomChannel(server, grpc::InsecureChannelCredentials(), args));
-      for (size_t i = static_cast<size_t>(c); Clock::now() < stop_at; i += 1) {
-        const v1::PlanPalletRequest& order = orders[i % orders.size()];
-        grpc::ClientContext context;
-        context.set_deadline(std::chrono::system_clock::now() +
-                             std::chrono::duration_cast<std::chrono::system_clock::duration>(
-                                 std::chrono::duration<double>(deadline_s)));
-        v1::PlanPalletResponse response;
-        const auto t0 = Clock::now();
-        const grpc::Status status = stub->PlanPallet(&context, order, &response);
-        CallRecord r;
-        r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-        r.code = status.error_code();
-        r.message = status.error_message();
-        if (status.ok()) {
-          r.verdict = response.plan().verification().verdict();
-          r.boxes_stacked = response.plan().metrics().boxes_stacked();
-        }
-        {
-          std::lock_guard<std::mutex> lock(mu);
-          records.push_back(std::move(r));
-        }
-        if (status.error_code() == grpc::StatusCode::RESOURCE_EXHAUSTED) {
-          std::this_thread::sleep_for(std::chrono::milliseconds(backoff_ms));
+    threads.emplace_back(run_client, c, static_cast<size_t>(c), make_stub(c));
+  }
+  if (flood > 0) {
+    std::shared_ptr<v1::PalletService::Stub> flooder = make_stub(clients);
+    for (int t = 0; t < flood; ++t) {
+      threads.emplace_back(run_client, -1, static_cast<size_t>(t), flooder);
+    }
+  }
+  // The health probe: its own channel, as the HEALTHCHECK's palletctl.
+  std::vector<double> health_ms;
+  int health_bad = 0;
+  std::string health_first_bad;
+  std::thread probe([&] {
+    auto health = grpc::health::v1::Health::NewStub(
+        grpc::CreateChannel(server, grpc::InsecureChannelCredentials()));
+    while (Clock::now() < stop_at) {
+      grpc::ClientContext context;
+      context.set_deadline(std::chrono::system_clock::now() +
+                           std::chrono::milliseconds(health_deadline_ms));
+      grpc::health::v1::HealthCheckRequest request;
+      grpc::health::v1::HealthCheckResponse response;
+      const auto t0 = Clock::now();
+      const grpc::Status status = health->Check(&context, request, &response);
+      const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+      {
+        std::lock_guard<std::mutex> lock(mu);
+        health_ms.push_back(ms);
+        if (!status.ok() ||
+            response.status() != grpc::health::v1::HealthCheckResponse::SERVING) {
+          if (health_bad++ == 0) {
+            health_first_bad = status.ok() ? "NOT_SERVING" : CodeName(status.error_code()) +
+                                                                 " " + status.error_message();
+          }
         }
       }
-    });
-  }
+      std::this_thread::sleep_for(std::chrono::milliseconds(health_every_ms));
+    }
+  });
   for (std::thread& t : threads) t.join();
+  probe.join();
   const double wall_s = std::chrono::duration<double>(Clock::now() - start).count();
   palletd.Stop();
 
-  std::map<std::string, int> by_code;
-  std::map<std::string, std::string> first_message;
-  std::map<std::string, int> by_verdict;
-  std::vector<double> ok_latency;
-  int other_errors = 0;
-  long boxes = 0;
-  for (const CallRecord& r : records) {
-    const std::string name = CodeName(r.code);
-    ++by_code[name];
-    if (!first_message.count(name)) first_message[name] = r.message;
-    if (r.code == grpc::StatusCode::OK) {
-      ok_latency.push_back(r.seconds);
-      ++by_verdict[v1::Verdict_Name(r.verdict)];
-      boxes += r.boxes_stacked;
-    } else if (r.code != grpc::StatusCode::RESOURCE_EXHAUSTED) {
-      ++other_errors;
+  // The calls of the regular clients, then of the flooder.
+  int not_deadline = 0;  // errors other than RESOURCE_EXHAUSTED and DEADLINE_EXCEEDED
+  auto report = [&](const char* title, bool flooder) {
+    std::map<std::string, int> by_code;
+    std::map<std::string, std::string> first_message;
+    std::map<std::string, int> by_verdict;
+    std::vector<double> ok_latency;
+    std::vector<std::vector<double>> ok_by_client(flooder ? 1 : clients);
+    int other_errors = 0;
+    long boxes = 0;
+    size_t calls = 0;
+    for (const CallRecord& r : records) {
+      if ((r.client < 0) != flooder) continue;
+      ++calls;
+      if (r.code != grpc::StatusCode::OK && r.code != grpc::StatusCode::RESOURCE_EXHAUSTED &&
+          r.code != grpc::StatusCode::DEADLINE_EXCEEDED) {
+        ++not_deadline;
+      }
+      const std::string name = CodeName(r.code);
+      ++by_code[name];
+      if (!first_message.count(name)) first_message[name] = r.message;
+      if (r.code == grpc::StatusCode::OK) {
+        ok_latency.push_back(r.seconds);
+        ok_by_client[flooder ? 0 : r.client].push_back(r.seconds);
+        ++by_verdict[v1::Verdict_Name(r.verdict)];
+        boxes += r.boxes_stacked;
+      } else if (r.code != grpc::StatusCode::RESOURCE_EXHAUSTED) {
+        ++other_errors;
+      }
     }
-  }
-  std::printf("calls: %zu in %.1f s wall\n", records.size(), wall_s);
-  for (const auto& [name, n] : by_code) {
-    std::printf("  %-20s %d%s%s\n", name.c_str(), n, name == "OK" ? "" : "  e.g. ",
-                name == "OK" ? "" : first_message[name].c_str());
-  }
-  std::printf("verdicts of OK calls:");
-  for (const auto& [name, n] : by_verdict) std::printf(" %s %d", name.c_str(), n);
-  std::printf("\n");
-  std::printf("throughput: %.3f plans/s (%.1f boxes placed/s)\n",
-              static_cast<double>(ok_latency.size()) / wall_s,
-              static_cast<double>(boxes) / wall_s);
-  std::printf("latency of OK calls, s: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n",
-              Percentile(ok_latency, 0.50), Percentile(ok_latency, 0.90),
-              Percentile(ok_latency, 0.99), Percentile(ok_latency, 1.0));
-  std::printf("errors other than RESOURCE_EXHAUSTED: %d\n", other_errors);
-  return other_errors == 0 ? 0 : 1;
+    std::printf("%s: %zu calls in %.1f s wall\n", title, calls, wall_s);
+    for (const auto& [name, n] : by_code) {
+      std::printf("  %-20s %d%s%s\n", name.c_str(), n, name == "OK" ? "" : "  e.g. ",
+                  name == "OK" ? "" : first_message[name].c_str());
+    }
+    std::printf("  verdicts of OK calls:");
+    for (const auto& [name, n] : by_verdict) std::printf(" %s %d", name.c_str(), n);
+    std::printf("\n");
+    std::printf("  throughput: %.3f plans/s (%.1f boxes placed/s)\n",
+                static_cast<double>(ok_latency.size()) / wall_s,
+                static_cast<double>(boxes) / wall_s);
+    std::printf("  latency of OK calls, s: p50 %.3f  p90 %.3f  p99 %.3f  max %.3f\n",
+                Percentile(ok_latency, 0.50), Percentile(ok_latency, 0.90),
+                Percentile(ok_latency, 0.99), Percentile(ok_latency, 1.0));
+    std::printf("  errors other than RESOURCE_EXHAUSTED: %d\n", other_errors);
+    const int exhausted = by_code.count("RESOURCE_EXHAUSTED") ? by_code["RESOURCE_EXHAUSTED"] : 0;
+    std::printf("  RESOURCE_EXHAUSTED: %.2f %% of %zu calls\n",
+                calls == 0 ? 0.0 : 100.0 * exhausted / static_cast<double>(calls), calls);
+    if (!flooder) {
+      size_t fewest = SIZE_MAX, most = 0;
+      double worst_p99 = 0;
+      for (const std::vector<double>& l : ok_by_client) {
+        fewest = std::min(fewest, l.size());
+        most = std::max(most, l.size());
+        worst_p99 = std::max(worst_p99, Percentile(l, 0.99));
+      }
+      std::printf("  per client: OK calls fewest %zu, most %zu; the worst client's p99 %.3f s\n",
+                  fewest, most, worst_p99);
+    }
+  };
+  report("clients", false);
+  if (flood > 0) report("flooding client", true);
+  std::printf("errors other than RESOURCE_EXHAUSTED and DEADLINE_EXCEEDED: %d\n", not_deadline);
+  std::printf("health: %zu probes every %d ms, %d not SERVING within %d ms%s%s; latency p50 %.1f "
+              "ms, max %.1f ms\n",
+              health_ms.size(), health_every_ms, health_bad, health_deadline_ms,
+              health_bad ? ", first: " : "", health_first_bad.c_str(),
+              Percentile(health_ms, 0.5), Percentile(health_ms, 1.0));
+  return not_deadline == 0 && health_bad == 0 ? 0 : 1;
 }
 
 }  // namespace

@@ -20,6 +20,7 @@
 #include "palletplan/v1/jobs.grpc.pb.h"
 #include "api/job_proto.h"
 #include "api/plan_files.h"
+#include "physics/replay.h"
 #include "server/job_work.h"
 #include "jobs/sqlite_job_store.h"
 #include "tests/server/jobs/small_order.h"
@@ -222,6 +223,85 @@ TEST_F(JobServiceTest, WatchEndsWithTheFinalStateAndTheResultIsKept) {
   v1::JobEvent e;
   EXPECT_FALSE(reader->Read(&e));
   EXPECT_EQ(reader->Finish().error_code(), grpc::StatusCode::NOT_FOUND);
+}
+
+// Issue 20: the key compares what the requests mean: options absent,
+// `options: {}` and options that spell out the defaults are one request, and
+// so are the same fields in another order; a real difference is not.
+TEST_F(JobServiceTest, IdempotencyComparesNormalisedRequests) {
+  StartService(FakeWork());
+  v1::PlanPalletRequest plain = SmallOrder("o1");
+  plain.clear_options();
+  v1::SubmitJobResponse a, b;
+  ASSERT_TRUE(DoSubmit(Submit(plain, "norm"), &a).ok());
+  v1::PlanPalletRequest spelled = plain;
+  spelled.mutable_options();  // options: {}
+  ASSERT_TRUE(DoSubmit(Submit(spelled, "norm"), &b).ok());
+  EXPECT_FALSE(b.created());
+  EXPECT_EQ(a.job().job_id(), b.job().job_id());
+  spelled.mutable_options()->set_k_max(25);  // the default
+  spelled.mutable_options()->set_verify(true);
+  spelled.mutable_options()->mutable_replay()->set_friction(
+      physics::ReplayParams{}.friction);
+  spelled.mutable_options()->mutable_replay()->set_transport_test(false);  // the server's default here
+  ASSERT_TRUE(DoSubmit(Submit(spelled, "norm"), &b).ok());
+  EXPECT_EQ(a.job().job_id(), b.job().job_id());
+  // Field order on the wire: the JSON of the same order, keys reversed.
+  v1::PlanPalletRequest reordered;
+  ASSERT_TRUE(ParseJson(R"({"options": {}, "items": [
+      {"quantity": 4, "weight_kg": 4, "height_mm": 200, "width_mm": 200, "length_mm": 300, "sku": "B"}],
+      "pallet": {"max_load_height_mm": 1200, "width_mm": 800, "length_mm": 1200}, "order_id": "o2"})",
+                        "o2", &reordered).ok());
+  v1::PlanPalletRequest ordered;
+  ASSERT_TRUE(ParseJson(R"({"order_id": "o2", "pallet": {"length_mm": 1200, "width_mm": 800,
+      "max_load_height_mm": 1200}, "items": [{"sku": "B", "length_mm": 300, "width_mm": 200,
+      "height_mm": 200, "weight_kg": 4, "quantity": 4}]})",
+                        "o2", &ordered).ok());
+  ASSERT_TRUE(DoSubmit(Submit(ordered, "order"), &a).ok());
+  ASSERT_TRUE(DoSubmit(Submit(reordered, "order"), &b).ok());
+  EXPECT_EQ(a.job().job_id(), b.job().job_id());
+  // Another value is another request.
+  v1::PlanPalletRequest other = plain;
+  other.mutable_options()->set_k_max(7);
+  EXPECT_EQ(DoSubmit(Submit(other, "norm"), &b).error_code(), grpc::StatusCode::ALREADY_EXISTS);
+}
+
+// Issue 20: a cap on concurrent WatchJob streams; over it RESOURCE_EXHAUSTED
+// at once, and a stream that ends frees its place.
+TEST_F(JobServiceTest, WatchStreamsOverTheCapAreRefused) {
+  max_watch_streams_ = 2;
+  StartService(FakeWork());
+  v1::SubmitJobResponse a;
+  ASSERT_TRUE(DoSubmit(Submit(SmallOrder("poll")), &a).ok());
+  v1::WatchJobRequest r;
+  r.set_job_id(a.job().job_id());
+  std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
+  std::vector<std::unique_ptr<grpc::ClientReader<v1::JobEvent>>> open;
+  for (int i = 0; i < 2; ++i) {
+    contexts.push_back(Ctx());
+    open.push_back(stub_->WatchJob(contexts.back().get(), r));
+    v1::JobEvent e;
+    ASSERT_TRUE(open.back()->Read(&e));  // the stream is open on the server
+  }
+  EXPECT_EQ(service_->watch_streams(), 2);
+  grpc::Status third;
+  Watch(a.job().job_id(), &third);
+  EXPECT_EQ(third.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED);
+  EXPECT_THAT(third.error_message(), HasSubstr("--max-watch-streams"));
+  contexts[0]->TryCancel();
+  open[0]->Finish();
+  for (int i = 0; i < 2000 && service_->watch_streams() > 1; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  EXPECT_EQ(service_->watch_streams(), 1);
+  v1::CancelJobRequest cancel;
+  cancel.set_job_id(a.job().job_id());
+  v1::Job after;
+  ASSERT_TRUE(stub_->CancelJob(Ctx().get(), cancel, &after).ok());
+  v1::JobEvent e;
+  while (open[1]->Read(&e)) {
+  }
+  EXPECT_TRUE(open[1]->Finish().ok());
 }
 
 TEST_F(JobServiceTest, CancelRunningOverTheWire) {
