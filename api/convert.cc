@@ -259,7 +259,8 @@ namespace {
 // The pallet side of a plan, compared with the order's (rounded down as
 // BuildOrder does).
 absl::Status CheckSameSide(double plan_mm, int64_t order_mm, const std::string& field) {
-  if (!std::isfinite(plan_mm) || static_cast<int64_t>(std::floor(plan_mm)) != order_mm) {
+  // Compared as doubles: a side far outside int64's range must not be cast.
+  if (!std::isfinite(plan_mm) || std::floor(plan_mm) != static_cast<double>(order_mm)) {
     return Invalid("", field, absl::StrCat("must match the order's ", order_mm), plan_mm);
   }
   return absl::OkStatus();

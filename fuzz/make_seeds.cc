@@ -19,6 +19,8 @@
 
 #include "api/plan_files.h"
 #include "palletplan/v1/jobs.pb.h"
+#include "palletplan/v1/sequence.pb.h"
+#include "palletplan/v1/truss.pb.h"
 
 namespace fs = std::filesystem;
 using namespace palletplan;

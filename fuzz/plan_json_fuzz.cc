@@ -7,6 +7,7 @@
 
 #include "api/plan_files.h"
 #include "api/plan_reader.h"
+#include "fuzz/fuzz_limits.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace palletplan;

@@ -9,7 +9,8 @@
 # Targets: order_json plan_json truss_json proto_convert plan_checks (default:
 # all, one after the other). The corpus grows in build-fuzz/corpus/<target>;
 # a crash leaves its input in build-fuzz/artifacts/<target>/ and makes the
-# script exit 1 (make it a regression test: tests/fuzz_regressions/). Prints
+# script exit 1 (make it a regression test, and keep the input in
+# tests/data/fuzz/<target>/, which every run reads first). Prints
 # one line per target: runs, time, corpus size, crashes.
 # Environment: FUZZ_BUILD_DIR (default <repo>/build-fuzz), JOBS (default 2).
 set -euo pipefail
@@ -30,11 +31,14 @@ failed=0
 for t in "${TARGETS[@]}"; do
   corpus="$DIR/corpus/$t" artifacts="$DIR/artifacts/$t"
   mkdir -p "$corpus" "$artifacts"
+  # Inputs that crashed a target once (each has a unit test too).
+  regressions=()
+  [[ -d $ROOT/tests/data/fuzz/$t ]] && regressions=("$ROOT/tests/data/fuzz/$t")
   log="$DIR/$t.log"
   # Leaks are not crashes of the reader (protobuf's and gRPC's globals).
   if ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     "$DIR/fuzz/${t}_fuzz" -max_total_time="$SECONDS_EACH" -timeout=10 -rss_limit_mb=2048 \
-      -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "$DIR/seeds/$t" \
+      -print_final_stats=1 -artifact_prefix="$artifacts/" "$corpus" "$DIR/seeds/$t" "${regressions[@]}" \
       >"$log" 2>&1; then
     status=ok
   else

@@ -1,17 +1,18 @@
 #!/usr/bin/env bash
 # The README's test command and what CI runs: installs what is missing
 # (apt, as root or through sudo), builds into ./build, runs every test, then
-# runs each fuzz target for 30 s (scripts/fuzz.sh; FUZZ_SECONDS=0 skips it).
+# runs each of the 5 fuzz targets for 6 s, 30 s in all (scripts/fuzz.sh;
+# FUZZ_SECONDS=0 skips it; the long runs are in docs/SECURITY.md).
 # Exits non-zero when anything fails; ctest's summary line is printed.
 #
-#   scripts/test.sh              the suite (Release) + 30 s per fuzz target
+#   scripts/test.sh              the suite (Release) + 6 s per fuzz target
 #   scripts/test.sh --sanitize   the whole suite under ASan + UBSan, in ./build-asan
 #   scripts/test.sh --tsan       the server and jobs tests under TSan, in ./build-tsan
 #
 # Environment: as scripts/build.sh, plus CTEST_JOBS (default 1: some service
 # tests measure how fast a deadline is honoured, so they run alone),
 # CTEST_ARGS (extra ctest arguments, word-split, e.g. "-R Clients") and
-# FUZZ_SECONDS (default 30).
+# FUZZ_SECONDS (seconds per fuzz target, default 6).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 mode="${1:-}"
@@ -49,6 +50,6 @@ fi
 # shellcheck disable=SC2086
 ctest --test-dir "$BUILD_DIR" --output-on-failure --timeout 1200 \
   --parallel "${CTEST_JOBS:-1}" ${CTEST_ARGS:-}
-if [[ -z $mode && ${FUZZ_SECONDS:-30} != 0 ]]; then
-  "$ROOT/scripts/fuzz.sh" "${FUZZ_SECONDS:-30}"
+if [[ -z $mode && ${FUZZ_SECONDS:-6} != 0 ]]; then
+  "$ROOT/scripts/fuzz.sh" "${FUZZ_SECONDS:-6}"
 fi

@@ -359,6 +359,17 @@ TEST(ConvertPlan, BadPlacementsNameTheField) {
     p.mutable_pallet()->set_width_mm(800);
     cases.push_back({p, "pallet.length_mm"});
   }
+  {
+    // Found by the plan_checks fuzz target: a side far outside int64's
+    // range was cast before the comparison (undefined behaviour).
+    v1::Plan p = OnePlacement("A", 400, 300, 250);
+    p.mutable_pallet()->set_length_mm(1200);
+    p.mutable_pallet()->set_width_mm(-7.66248e+55);
+    cases.push_back({p, "pallet.width_mm"});
+    v1::Plan q = OnePlacement("A", 400, 300, 250);
+    q.mutable_pallet()->set_length_mm(1e300);
+    cases.push_back({q, "pallet.length_mm"});
+  }
   for (const Case& c : cases) {
     absl::StatusOr<Plan> plan = FromProto(c.plan, order, "plan.");
     ASSERT_FALSE(plan.ok()) << c.field;
