@@ -1,6 +1,7 @@
 #include "server/unary_call.h"
 
 #include <algorithm>
+#include <chrono>
 
 #include "absl/strings/str_cat.h"
 
@@ -55,7 +56,10 @@ grpc::ServerUnaryReactor* UnaryCall::Start(const Spec& spec, const ServiceEnv& e
 void UnaryCall::Run(const Work& work) {
   absl::Status status = source_.stop_requested() ? absl::CancelledError("call cancelled while queued")
                                                   : work();
-  if (deadline_ && Clock::now() >= *deadline_) {
+  // gRPC's deadline timer (millisecond timestamps) may cancel the call a
+  // little before the deadline as read here: a stop that near it is the
+  // deadline's.
+  if (deadline_ && Clock::now() + std::chrono::milliseconds(10) >= *deadline_) {
     status = absl::DeadlineExceededError(
         absl::StrCat("deadline exceeded, ", spec_.stopped_what, " stopped"));
   } else if (source_.stop_requested()) {

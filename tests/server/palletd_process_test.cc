@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <future>
 #include <regex>
@@ -16,6 +17,7 @@
 #include "grpcpp/create_channel.h"
 #include "grpcpp/security/credentials.h"
 #include "gtest/gtest.h"
+#include "palletplan/v1/jobs.grpc.pb.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "tests/server/slow_order.h"
 
@@ -122,6 +124,60 @@ TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
   EXPECT_EQ(code, 0);
   EXPECT_LT(took.count(), 300 + 1000);  // grace + stop contract, generous
   EXPECT_FALSE(call.get().ok());
+}
+
+// Issue 20: a running call and a running job share one grace period (it
+// was the call grace, then the job grace: twice the grace).
+TEST(PalletdProcess, ARunningCallAndARunningJobShareOneGrace) {
+  char dir[] = "/tmp/palletd_process_test.XXXXXX";
+  ASSERT_NE(mkdtemp(dir), nullptr);
+  const std::string store = std::string(dir) + "/jobs.db";
+  Palletd palletd({"--listen", "127.0.0.1:0", "--grace-ms", "1000", "--log-level", "warn",
+                   "--store", store, "--job-workers", "1"});
+  std::smatch m;
+  const std::string line = palletd.ReadLine();
+  ASSERT_TRUE(std::regex_search(line, m, std::regex(R"(:(\d+)\n$)"))) << line;
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::string(m[1]),
+                                     grpc::InsecureChannelCredentials());
+  auto jobs = v1::JobService::NewStub(channel);
+  v1::SubmitJobRequest submit;
+  *submit.mutable_job()->mutable_pallet() = SlowOrder();
+  v1::SubmitJobResponse submitted;
+  {
+    grpc::ClientContext c;
+    c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
+    ASSERT_TRUE(jobs->SubmitJob(&c, submit, &submitted).ok());
+  }
+  // The job runs.
+  v1::GetJobRequest get;
+  get.set_job_id(submitted.job().job_id());
+  v1::Job job;
+  const Clock::time_point give_up = Clock::now() + std::chrono::seconds(10);
+  do {
+    grpc::ClientContext c;
+    c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    ASSERT_TRUE(jobs->GetJob(&c, get, &job).ok());
+    if (job.state() == v1::JOB_RUNNING) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } while (Clock::now() < give_up);
+  ASSERT_EQ(job.state(), v1::JOB_RUNNING);
+  // And a call runs.
+  auto stub = v1::PalletService::NewStub(channel);
+  grpc::ClientContext context;
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async,
+                         [&] { return stub->PlanPallet(&context, SlowOrder(), &response); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Clock::time_point sent = Clock::now();
+  palletd.Signal(SIGTERM);
+  const int code = palletd.Wait(std::chrono::seconds(10));
+  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - sent);
+  std::printf("[ measure  ] SIGTERM to exit with a call and a job running: %lld ms (grace 1000 ms)\n",
+              static_cast<long long>(took.count()));
+  EXPECT_EQ(code, 0);
+  EXPECT_LT(took.count(), 1000 + 700);  // one grace and the stop contract, not two graces
+  EXPECT_FALSE(call.get().ok());
+  std::filesystem::remove_all(dir);
 }
 
 // palletd's peak resident memory (VmHWM), MiB; -1 if unknown.

@@ -5,9 +5,11 @@
 // undecodable requests.
 #include <cstdlib>
 #include <fstream>
+#include <regex>
 #include <future>
 #include <sstream>
 #include <string>
+#include <thread>
 
 #include "gmock/gmock.h"
 #include "grpc/health/v1/health.grpc.pb.h"
@@ -323,6 +325,20 @@ TEST_F(SecurityTest, PlaintextOffLoopbackNeedsInsecureAndBadClientsFilesStopTheS
   }
 }
 
+// The clients file example of docs/FORMATS.md is one palletd reads.
+TEST_F(SecurityTest, TheFormatsExampleOfTheClientsFileReads) {
+  const std::string formats = Slurp(std::string(PALLETPLAN_TEST_DATA) + "/../../docs/FORMATS.md");
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(formats, m,
+                                std::regex("<!-- example: clients -->\\s*```json\\n([\\s\\S]*?)```")));
+  Write(dir_.File("example.json"), m[1]);
+  AuthOptions o;
+  o.clients_file = dir_.File("example.json");
+  const absl::StatusOr<Authenticator> auth = Authenticator::Create(o);
+  ASSERT_TRUE(auth.ok()) << auth.status();
+  EXPECT_EQ(auth->clients(), 3u);
+}
+
 TEST_F(SecurityTest, CallerStringsCannotForgeALogLineAndRejectionsAreRateLimited) {
   LogCapture log;
   ServerOptions o = Options();
@@ -348,6 +364,60 @@ TEST_F(SecurityTest, CallerStringsCannotForgeALogLineAndRejectionsAreRateLimited
   }
   EXPECT_LE(warnings, 21);  // 20 per 10 s (and one more if the window turned)
   EXPECT_GE(warnings, 1);
+}
+
+// Issue 20: a VerifyPlan stopped by its deadline is logged as the replay
+// stopping, not as planning.
+TEST_F(SecurityTest, AVerifyPlanDeadlineIsLoggedAsTheReplayStopping) {
+  LogCapture log;
+  ServerOptions o = Options();
+  o.jobs.store_path.clear();
+  Start(o);
+  // 144 cubes in 6 layers of 6 x 4 with the transport test: a replay of
+  // seconds, far over the 150 ms deadline.
+  v1::VerifyPlanRequest r;
+  v1::PlanPalletRequest* order = r.mutable_order();
+  order->set_order_id("verify-deadline");
+  order->mutable_pallet()->set_length_mm(1200);
+  order->mutable_pallet()->set_width_mm(800);
+  order->mutable_pallet()->set_max_load_height_mm(1200);
+  v1::Item* item = order->add_items();
+  item->set_sku("C");
+  item->set_length_mm(200);
+  item->set_width_mm(200);
+  item->set_height_mm(200);
+  item->set_weight_kg(5);
+  item->set_quantity(144);
+  int seq = 0;
+  for (int z = 0; z < 6; ++z) {
+    for (int y = 0; y < 4; ++y) {
+      for (int x = 0; x < 6; ++x) {
+        v1::Placement* p = r.mutable_plan()->add_placements();
+        p->set_seq(++seq);
+        p->set_sku("C");
+        p->set_x_mm(200 * x);
+        p->set_y_mm(200 * y);
+        p->set_z_mm(200 * z);
+        p->set_size_x_mm(200);
+        p->set_size_y_mm(200);
+        p->set_size_z_mm(200);
+      }
+    }
+  }
+  r.mutable_replay()->set_transport_test(true);
+  grpc::ClientContext c;
+  c.set_deadline(std::chrono::system_clock::now() + std::chrono::milliseconds(150));
+  v1::VerifyPlanResponse out;
+  EXPECT_EQ(pallet_->VerifyPlan(&c, r, &out).error_code(), grpc::StatusCode::DEADLINE_EXCEEDED);
+  // The server logs the call on its worker when the replay has stopped,
+  // before the worker is free again (the log is read when nothing writes).
+  for (int i = 0; i < 500 && server_->plans_in_flight() > 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const std::string text = log.text();
+  EXPECT_THAT(text, HasSubstr("rpc=VerifyPlan status=DEADLINE_EXCEEDED"));
+  EXPECT_THAT(text, HasSubstr("replay stopped"));
+  EXPECT_THAT(text, Not(HasSubstr("planning stopped")));
 }
 
 TEST_F(SecurityTest, UndecodableRequestsAreInvalidArgumentWithAMessageAndALogLine) {
