@@ -1,8 +1,15 @@
 # palletd in a container: Debian bookworm, multi-stage.
 #
 #   docker build -f docker/Dockerfile -t palletplan .      (from the repo root)
-#   docker run --rm -p 127.0.0.1:50051:50051 palletplan
-#   docker run --rm --network host -e PALLETD_LISTEN=127.0.0.1:50061 palletplan
+#   docker run --rm -p 127.0.0.1:50051:50051 -v "$PWD/secrets:/run/secrets/palletd:ro" palletplan
+#   docker run --rm --network host -e PALLETD_LISTEN=127.0.0.1:50061 palletplan --no-jobs
+#
+# Secure by default: palletd listens on every interface of the container, so
+# it serves TLS (server.pem, server.key) with bearer tokens (clients.json,
+# docs/FORMATS.md) from /run/secrets/palletd; the HEALTHCHECK trusts ca.pem
+# there and checks the certificate for "localhost". Flags given to `docker
+# run` replace that default (the CMD): plaintext needs an explicit
+# --insecure off loopback.
 #
 # Both stages install their packages with scripts/install-deps.sh, the script
 # the README and CI use, so the image cannot drift from them: the builder
@@ -53,13 +60,21 @@ EXPOSE 50051
 # `-e PALLETD_LISTEN=...` (e.g. with --network host), not with a --listen
 # argument: palletd refuses --listen given twice.
 ENV PALLETD_LISTEN=0.0.0.0:50051
+# TLS material and the clients file (mount a directory here, read-only).
+ENV PALLETD_SECRETS=/run/secrets/palletd
 # The first probe runs one interval after the start: 10 s keeps the time to
-# "healthy" short; a probe is one palletctl call.
+# "healthy" short; a probe is one palletctl call, over TLS when palletd serves
+# it (ca.pem present), else plaintext (a palletd started with --insecure or on
+# loopback). Health needs no token.
 HEALTHCHECK --interval=10s --timeout=5s --start-period=15s --retries=3 \
-  CMD palletctl health --server "127.0.0.1:${PALLETD_LISTEN##*:}" --deadline 3
+  CMD if [ -f "$PALLETD_SECRETS/ca.pem" ]; then \
+        palletctl health --server "127.0.0.1:${PALLETD_LISTEN##*:}" --deadline 3 \
+          --tls-ca "$PALLETD_SECRETS/ca.pem" --tls-server-name localhost; \
+      else palletctl health --server "127.0.0.1:${PALLETD_LISTEN##*:}" --deadline 3; fi
 # Listen on every interface inside the container; publish the port to choose
 # who may reach it. palletd is PID 1 (exec), so SIGTERM reaches it: health goes
 # NOT_SERVING, running calls finish within --grace-ms. Further palletd flags
 # can be appended to `docker run` (they are the CMD).
 ENTRYPOINT ["/bin/sh", "-c", "exec palletd --listen \"$PALLETD_LISTEN\" \"$@\"", "palletd"]
-CMD []
+CMD ["--tls-cert", "/run/secrets/palletd/server.pem", "--tls-key", "/run/secrets/palletd/server.key", \
+     "--clients-file", "/run/secrets/palletd/clients.json"]

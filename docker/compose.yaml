@@ -15,7 +15,11 @@ services:
       - "127.0.0.1:${PALLETD_PORT:-50051}:50051"   # host port: PALLETD_PORT
     volumes:
       - palletd-state:/var/lib/palletd
-    # SIGTERM: palletd reports NOT_SERVING, lets running calls finish, exits.
+      # server.pem (naming localhost), server.key, ca.pem, clients.json: the
+      # image's default command serves TLS with bearer tokens from here.
+      - ./secrets:/run/secrets/palletd:ro
+    # SIGTERM: palletd reports NOT_SERVING, refuses queued calls, lets running
+    # calls and jobs finish within one grace (--grace-ms, 5 s), exits.
     stop_signal: SIGTERM
     stop_grace_period: 30s
     restart: unless-stopped

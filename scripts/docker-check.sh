@@ -2,7 +2,8 @@
 # Builds docker/Dockerfile and checks the image end to end on this machine:
 # palletd runs as uid 10001, the HEALTHCHECK turns "healthy", and palletctl on
 # the host gets a STABLE plan for examples/order.json through the published
-# port; then `docker stop` (SIGTERM) must end palletd with exit code 0.
+# port, over TLS with a bearer token (test certificates made with openssl);
+# then `docker stop` (SIGTERM) must end palletd with exit code 0.
 # Prints the build time, the image size and the start-to-healthy time.
 #
 #   scripts/docker-check.sh                 build, then check
@@ -52,9 +53,25 @@ fi
 size=$("$DOCKER" image inspect -f '{{.Size}}' "$IMAGE")
 echo "image size:       $((size / 1000000)) MB ($size bytes)"
 
-trap '"$DOCKER" rm -f "$NAME" >/dev/null 2>&1 || true' EXIT
+# The secured default: a CA, a server certificate for localhost, a token.
+secrets=$(mktemp -d)
+trap '"$DOCKER" rm -f "$NAME" >/dev/null 2>&1 || true; rm -rf "$secrets"' EXIT
+(
+  cd "$secrets"
+  ec=(-newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes)
+  openssl req -x509 "${ec[@]}" -keyout ca.key -out ca.pem -subj /CN=palletplan-check-ca -days 2
+  openssl req "${ec[@]}" -keyout server.key -out server.csr -subj /CN=localhost
+  printf 'subjectAltName=DNS:localhost,IP:127.0.0.1\n' >san.ext
+  openssl x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial -out server.pem \
+    -days 2 -extfile san.ext
+  token=$(openssl rand -hex 24)
+  printf '%s\n' "$token" >check.token
+  printf '{"clients": [{"client": "docker-check", "token": "%s"}]}\n' "$token" >clients.json
+  chmod 0644 ./*  # the container's user (uid 10001) reads them through the mount
+) >/dev/null 2>&1 || fail "openssl could not make the test certificates"
 t0=$(now)
-"$DOCKER" run -d --name "$NAME" -p "127.0.0.1:$PORT:50051" "$IMAGE" >/dev/null
+"$DOCKER" run -d --name "$NAME" -p "127.0.0.1:$PORT:50051" \
+  -v "$secrets:/run/secrets/palletd:ro" "$IMAGE" >/dev/null
 status=starting
 deadline=$(awk -v a="$t0" -v t="$HEALTHY_TIMEOUT" 'BEGIN { printf "%d", a + t }')
 while [[ $status == starting ]] && (($(date +%s) < deadline)); do
@@ -74,6 +91,7 @@ pid1=$("$DOCKER" exec "$NAME" cat /proc/1/comm)
 echo "user:             uid $uid, palletd is PID 1"
 
 plan_out=$("$PALLETCTL" plan "$ROOT/examples/order.json" --server "127.0.0.1:$PORT" \
+  --tls-ca "$secrets/ca.pem" --tls-server-name localhost --token-file "$secrets/check.token" \
   -o /dev/null) || fail "palletctl plan exited $? (not STABLE):"$'\n'"$plan_out"
 grep -E '^(boxes stacked|verdict):' <<<"$plan_out"
 

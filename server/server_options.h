@@ -52,8 +52,10 @@ struct ServerOptions {
 
   // gRPC's resource quota: memory of the transport's buffers (a connection
   // whose buffers pass it has its calls cancelled before they grow further)
-  // and the threads of the synchronous services.
-  int64_t max_memory_bytes = 256LL << 20;
+  // and the threads of the synchronous services. gRPC 1.51 buffers a whole
+  // message before its size check, so this, not max_message_bytes, bounds
+  // what oversize requests cost: 16 requests of max_message_bytes fit.
+  int64_t max_memory_bytes = 64LL << 20;
   int max_threads = 64;
   // WatchJob streams open at once; over it RESOURCE_EXHAUSTED at once.
   int max_watch_streams = 2000;

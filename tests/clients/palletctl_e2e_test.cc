@@ -3,6 +3,7 @@
 // palletplan.v1.Plan and checked geometrically here, independent of the
 // planner), error messages naming the field, and the --json output.
 #include <algorithm>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -389,6 +390,64 @@ TEST(PalletctlNoServerTest, UnreachableServerExitsUnreachable) {
   const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
   ASSERT_FALSE(out.is_discarded()) << r.out;
   EXPECT_EQ(out["error"]["code"], "UNAVAILABLE");
+}
+
+// Issue 20: palletctl against a palletd with TLS and bearer tokens: the
+// server is trusted with --tls-ca, the token comes from --token-file,
+// $PALLETCTL_TOKEN_FILE or $PALLETCTL_TOKEN, and no flag takes a token.
+TEST(PalletctlSecureTest, TlsCaAndTokenFromAFileOrTheEnvironment) {
+  const std::string dir = palletplan::testing::MakeTempDir();
+  const std::string ssl = "cd '" + dir + "' && openssl ";
+  const std::string ec = " -newkey ec -pkeyopt ec_paramgen_curve:prime256v1 -nodes";
+  for (const std::string& cmd :
+       {ssl + "req -x509" + ec + " -keyout ca.key -out ca.pem -subj /CN=test-ca -days 2",
+        ssl + "req" + ec + " -keyout server.key -out server.csr -subj /CN=localhost",
+        "printf 'subjectAltName=DNS:localhost,IP:127.0.0.1\\n' > '" + dir + "/san.ext'",
+        ssl + "x509 -req -in server.csr -CA ca.pem -CAkey ca.key -CAcreateserial "
+              "-out server.pem -days 2 -extfile san.ext"}) {
+    ASSERT_EQ(std::system((cmd + " >/dev/null 2>&1").c_str()), 0) << cmd;
+  }
+  const std::string token = "palletctl-test-token-0123456789";
+  std::ofstream(dir + "/clients.json")
+      << R"({"clients": [{"client": "wms-test", "token": ")" << token << R"("}]})";
+  std::ofstream(dir + "/wms.token") << token << "\n";
+  Palletd palletd;
+  std::string error;
+  ASSERT_TRUE(palletd.Start(PALLETD_PATH,
+                            {"--store", dir + "/jobs.db", "--tls-cert", dir + "/server.pem",
+                             "--tls-key", dir + "/server.key", "--clients-file",
+                             dir + "/clients.json"},
+                            &error))
+      << error;
+  const std::vector<std::string> tls = {"--server", palletd.address(), "--tls-ca",
+                                        dir + "/ca.pem", "--tls-server-name", "localhost"};
+  auto ctl = [&](std::vector<std::string> head, const std::vector<std::string>& tail) {
+    head.insert(head.end(), tail.begin(), tail.end());
+    return RunCommand(head);
+  };
+  // Health needs no token; plaintext to a TLS server does not connect.
+  RunResult r = ctl({PALLETCTL_PATH, "health", "--deadline", "10"}, tls);
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  r = RunCommand({PALLETCTL_PATH, "health", "--server", palletd.address(), "--deadline", "3"});
+  EXPECT_EQ(r.exit_code, kUnreachable) << r.out << r.err;
+  // Without a token, or with a wrong one, the caller is unknown.
+  r = ctl({PALLETCTL_PATH, "list"}, tls);
+  EXPECT_NE(r.exit_code, kOk);
+  EXPECT_NE(r.err.find("UNAUTHENTICATED"), std::string::npos) << r.err;
+  r = ctl({"/usr/bin/env", "PALLETCTL_TOKEN=not-the-token-of-anyone", PALLETCTL_PATH, "list"}, tls);
+  EXPECT_NE(r.err.find("UNAUTHENTICATED"), std::string::npos) << r.err;
+  // The token from a file, from $PALLETCTL_TOKEN_FILE, from $PALLETCTL_TOKEN.
+  r = ctl({PALLETCTL_PATH, "list", "--token-file", dir + "/wms.token"}, tls);
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  r = ctl({"/usr/bin/env", "PALLETCTL_TOKEN_FILE=" + dir + "/wms.token", PALLETCTL_PATH, "list"},
+          tls);
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  r = ctl({"/usr/bin/env", "PALLETCTL_TOKEN=" + token, PALLETCTL_PATH, "list"}, tls);
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  // No flag takes the token itself.
+  r = ctl({PALLETCTL_PATH, "list", "--token", token}, tls);
+  EXPECT_EQ(r.exit_code, kUsage) << r.out << r.err;
+  EXPECT_EQ(palletd.Log().find(token), std::string::npos);
 }
 
 TEST_F(PalletctlTest, ShortDeadlineExitsUnreachable) {

@@ -190,12 +190,11 @@ double PeakRssMiB(pid_t pid) {
 }
 
 // Issue 20: a request far over the message limit must not make palletd hold
-// it: the resource quota bounds what the transport buffers. The bound
-// asserted: 200 MiB peak for a 512 MiB message with a 64 MiB quota (it was
-// 1,005 MB for 1 GB before).
+// it: the resource quota (default 64 MiB) bounds what the transport buffers.
+// The bound asserted: 200 MiB peak for a 512 MiB message (it was 1,005 MB
+// for 1 GB before).
 TEST(PalletdProcess, AnOversizeMessageDoesNotRaiseThePeakMemoryPastTheQuota) {
-  Palletd palletd({"--listen", "127.0.0.1:0", "--log-level", "warn", "--no-jobs",
-                   "--max-memory-bytes", std::to_string(64 << 20)});
+  Palletd palletd({"--listen", "127.0.0.1:0", "--log-level", "warn", "--no-jobs"});
   std::smatch m;
   const std::string line = palletd.ReadLine();
   ASSERT_TRUE(std::regex_search(line, m, std::regex(R"(:(\d+)\n$)"))) << line;
