@@ -352,9 +352,6 @@ INSTANTIATE_TEST_SUITE_P(
                    r->mutable_items(1)->add_allowed_up(v1::SIDE_UNSPECIFIED);
                  },
                  grpc::StatusCode::INVALID_ARGUMENT, "items[1].allowed_up[0]"},
-        BadOrder{"BoxLargerThanPallet",
-                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_length_mm(5000); },
-                 grpc::StatusCode::INVALID_ARGUMENT, "items[1]: case 5000 x"},
         BadOrder{"DuplicateSku",
                  [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_sku("3"); },
                  grpc::StatusCode::INVALID_ARGUMENT, "items[1].sku"},
@@ -380,6 +377,21 @@ INSTANTIATE_TEST_SUITE_P(
                  },
                  grpc::StatusCode::INVALID_ARGUMENT, "options.robot_model"}),
     [](const ::testing::TestParamInfo<BadOrder>& info) { return info.param.name; });
+
+// A case that fits no pallet is not an error: the order is planned and the
+// case comes back unplaced with its reason (planner/order.h reject_unfit).
+TEST_F(PalletdTest, ACaseLargerThanThePalletIsPlannedAsUnplacedWithItsReason) {
+  v1::PlanPalletRequest request = SmallOrder();
+  request.mutable_items(1)->set_length_mm(5000);
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  ASSERT_EQ(response.plan().unplaced_size(), 1);
+  EXPECT_EQ(response.plan().unplaced(0).sku(), request.items(1).sku());
+  EXPECT_EQ(response.plan().unplaced(0).quantity(), request.items(1).quantity());
+  EXPECT_THAT(response.plan().unplaced(0).reason(), HasSubstr("5000 x"));
+  EXPECT_GT(response.plan().placements_size(), 0);
+}
 
 // ---- Deadlines, cancellation, admission.
 
