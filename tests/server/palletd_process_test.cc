@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <memory>
 #include <regex>
 #include <string>
 #include <thread>
@@ -86,6 +87,29 @@ class Palletd {
 
 using testing::SlowOrder;
 
+// Starts a long PlanPallet on `channel`, lets it run 300 ms, sends SIGTERM
+// and waits (10 s at most) for palletd to exit.
+struct Stopped {
+  int exit_code = -1;    // -1: still running after 10 s
+  long long ms = 0;      // from the signal to the exit
+  bool call_ok = false;  // the plan call's outcome (the grace cancels it)
+};
+Stopped SigtermWhileAPlanRuns(Palletd& palletd, const std::shared_ptr<grpc::Channel>& channel) {
+  auto stub = v1::PalletService::NewStub(channel);
+  grpc::ClientContext context;
+  v1::PlanPalletResponse response;
+  auto call = std::async(std::launch::async,
+                         [&] { return stub->PlanPallet(&context, SlowOrder(), &response); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const Clock::time_point sent = Clock::now();
+  palletd.Signal(SIGTERM);
+  Stopped out;
+  out.exit_code = palletd.Wait(std::chrono::seconds(10));
+  out.ms = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - sent).count();
+  out.call_ok = call.get().ok();
+  return out;
+}
+
 TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
   Palletd palletd(
       {"--listen", "127.0.0.1:0", "--grace-ms", "300", "--log-level", "warn", "--no-jobs"});
@@ -111,19 +135,10 @@ TEST(PalletdProcess, PrintsItsPortServesHealthAndStopsOnSigterm) {
 
   // A long plan is running when SIGTERM comes: it gets the grace period,
   // then is cancelled, and palletd exits 0.
-  auto stub = v1::PalletService::NewStub(channel);
-  grpc::ClientContext context;
-  v1::PlanPalletResponse response;
-  auto call = std::async(std::launch::async,
-                         [&] { return stub->PlanPallet(&context, SlowOrder(), &response); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const Clock::time_point sent = Clock::now();
-  palletd.Signal(SIGTERM);
-  const int code = palletd.Wait(std::chrono::seconds(10));
-  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - sent);
-  EXPECT_EQ(code, 0);
-  EXPECT_LT(took.count(), 300 + 1000);  // grace + stop contract, generous
-  EXPECT_FALSE(call.get().ok());
+  const Stopped stopped = SigtermWhileAPlanRuns(palletd, channel);
+  EXPECT_EQ(stopped.exit_code, 0);
+  EXPECT_LT(stopped.ms, 300 + 1000);  // grace + stop contract, generous
+  EXPECT_FALSE(stopped.call_ok);
 }
 
 // Issue 20: a running call and a running job share one grace period (it
@@ -161,22 +176,13 @@ TEST(PalletdProcess, ARunningCallAndARunningJobShareOneGrace) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   } while (Clock::now() < give_up);
   ASSERT_EQ(job.state(), v1::JOB_RUNNING);
-  // And a call runs.
-  auto stub = v1::PalletService::NewStub(channel);
-  grpc::ClientContext context;
-  v1::PlanPalletResponse response;
-  auto call = std::async(std::launch::async,
-                         [&] { return stub->PlanPallet(&context, SlowOrder(), &response); });
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  const Clock::time_point sent = Clock::now();
-  palletd.Signal(SIGTERM);
-  const int code = palletd.Wait(std::chrono::seconds(10));
-  const auto took = std::chrono::duration_cast<std::chrono::milliseconds>(Clock::now() - sent);
+  // And a call runs when SIGTERM comes.
+  const Stopped stopped = SigtermWhileAPlanRuns(palletd, channel);
   std::printf("[ measure  ] SIGTERM to exit with a call and a job running: %lld ms (grace 1000 ms)\n",
-              static_cast<long long>(took.count()));
-  EXPECT_EQ(code, 0);
-  EXPECT_LT(took.count(), 1000 + 700);  // one grace and the stop contract, not two graces
-  EXPECT_FALSE(call.get().ok());
+              stopped.ms);
+  EXPECT_EQ(stopped.exit_code, 0);
+  EXPECT_LT(stopped.ms, 1000 + 700);  // one grace and the stop contract, not two graces
+  EXPECT_FALSE(stopped.call_ok);
   std::filesystem::remove_all(dir);
 }
 

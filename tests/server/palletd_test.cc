@@ -106,6 +106,14 @@ class PalletdTest : public ::testing::Test {
     return status.ok() ? response.status() : HealthResponse::UNKNOWN;
   }
 
+  // A SlowOrder plan on a thread of its own; `context` cancels it.
+  std::future<grpc::Status> StartSlowPlan(grpc::ClientContext* context,
+                                          v1::PlanPalletResponse* response) {
+    return std::async(std::launch::async, [this, context, response] {
+      return stub_->PlanPallet(context, SlowOrder(), response);
+    });
+  }
+
   // Waits until no plan is admitted; returns when that happened.
   Clock::time_point WaitIdle(std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
     const Clock::time_point give_up = Clock::now() + timeout;
@@ -466,9 +474,7 @@ TEST_F(PalletdTest, OverTheAdmissionBoundACallGetsResourceExhaustedAtOnce) {
   StartServer(o);
   grpc::ClientContext context;
   v1::PlanPalletResponse slow_response;
-  auto slow = std::async(std::launch::async, [&] {
-    return stub_->PlanPallet(&context, SlowOrder(), &slow_response);
-  });
+  auto slow = StartSlowPlan(&context, &slow_response);
   WAIT_RUNNING(1);
   v1::PlanPalletResponse response;
   const Clock::time_point start = Clock::now();
@@ -503,9 +509,7 @@ TEST_F(PalletdTest, CallsQueueForAWorkerAndGiveUpAtTheQueueWaitOrTheirDeadline) 
   WaitIdle();  // a worker counts its call until just after the answer
   grpc::ClientContext context;
   v1::PlanPalletResponse slow_response;
-  auto slow = std::async(std::launch::async, [&] {
-    return stub_->PlanPallet(&context, SlowOrder(), &slow_response);
-  });
+  auto slow = StartSlowPlan(&context, &slow_response);
   WAIT_RUNNING(1);
   v1::PlanPalletResponse response;
   Clock::time_point start = Clock::now();
