@@ -41,10 +41,17 @@ FeatureMaps FeatureMaps::Recompute(int64_t length_mm, int64_t width_mm, int reso
 
 namespace {
 
+// Under ThreadSanitizer no clones: their ifunc resolver runs, instrumented,
+// before the TSan runtime is up, and the program crashes at load.
+#if defined(__SANITIZE_THREAD__)
+#define PALLETPLAN_AVX2_CLONES
+#else
+#define PALLETPLAN_AVX2_CLONES __attribute__((target_clones("avx2", "default")))
+#endif
+
 // out[k] = max(a[k], a[k + off]) for k < m: the elementwise step of the
 // window maxima, built for AVX2 too and chosen at load time.
-__attribute__((target_clones("avx2", "default"))) void MaxShifted(const int32_t* a, int m,
-                                                                   int off, int32_t* out) {
+PALLETPLAN_AVX2_CLONES void MaxShifted(const int32_t* a, int m, int off, int32_t* out) {
   for (int k = 0; k < m; ++k) out[k] = std::max(a[k], a[k + off]);
 }
 
