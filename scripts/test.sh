@@ -28,7 +28,8 @@ case "$mode" in
   --tsan)
     default_dir="$ROOT/build-tsan"
     export CMAKE_ARGS="${CMAKE_ARGS:-} -DPALLETPLAN_SANITIZE=thread"
-    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1}"
+    # scripts/tsan.supp: Debian's libraries are not built with TSan.
+    export TSAN_OPTIONS="${TSAN_OPTIONS:-halt_on_error=1:second_deadlock_stack=1:suppressions=$ROOT/scripts/tsan.supp}"
     ;;
   *) echo "test.sh: unknown option '$mode' (none, --sanitize or --tsan)" >&2; exit 2 ;;
 esac
