@@ -2,6 +2,8 @@
 // (planner/truss/truss_placer.h). Pure functions.
 #pragma once
 
+#include <optional>
+
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
 #include "palletplan/v1/truss.pb.h"
@@ -17,6 +19,9 @@ truss::RawTrussJob FromProto(const v1::PlanTrussRequest& request);
 // send any number), which BuildTrussJob would call missing: INVALID_ARGUMENT
 // naming the part ("parts[2] (T1-RCT1).side: unknown value 7 ...").
 absl::Status CheckTrussEnumNumbers(const v1::PlanTrussRequest& request);
+// A part's side and role; nullopt for UNSPECIFIED and unknown values.
+std::optional<truss::PartSide> TrussSideFromProto(v1::TrussSide side);
+std::optional<truss::PartRole> TrussRoleFromProto(v1::TrussRole role);
 // Options over `base` by the truss option table (truss_options.h). Errors:
 // INVALID_ARGUMENT "options.chord_lane_mm: must be in [0, 100000], got -1".
 absl::StatusOr<truss::TrussParams> FromProto(const v1::TrussOptions& options,

@@ -9,6 +9,7 @@
 
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 #include "api/plan_files.h"
@@ -20,6 +21,7 @@ constexpr double kDefaultDeadlineS = 600;
 
 struct PlanArgs : FileArgs {
   PlanFlags flags;
+  RenderFlags render;  // --render OUT
 };
 
 constexpr FileCommandText kText = {
@@ -44,15 +46,20 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
   const double call_s = called.seconds;
 
   if (const int rc = WriteOutputFile(global, args.output, response.plan()); rc != kOk) return rc;
+  if (const int rc = WritePlanPicture(global, args.render, {response.plan()}, &*request);
+      rc != kOk)
+    return rc;
   const ExitCode code = ExitCodeForPlan(response.plan());
   if (global.json) {
     nlohmann::json out = PlanSummaryJson(response.plan(), call_s);
     out["plan_file"] = args.output;
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintPlanSummary(std::cout, response.plan(), call_s);
     if (!args.output.empty()) std::cout << "plan file:      " << args.output << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -62,6 +69,7 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
 Command RegisterPlanCommand(CLI::App& root, const GlobalOptions& global) {
   auto [sub, args] = FileCommand<PlanArgs>(root, kText);
   args->flags.AddTo(sub);
+  args->render.AddPathTo(sub, "--render", "also draw the plan: OUT.svg, OUT.png or OUT.html");
   return Bind(sub, global, args, RunPlan);
 }
 

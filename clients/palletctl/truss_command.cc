@@ -13,6 +13,7 @@
 #include <memory>
 
 #include "clients/palletctl/common.h"
+#include "clients/palletctl/render_flags.h"
 #include "palletplan/v1/truss.grpc.pb.h"
 #include "api/option_flags.h"
 #include "api/plan_files.h"
@@ -26,6 +27,7 @@ constexpr double kDefaultDeadlineS = 120;
 struct TrussArgs : FileArgs {
   bool skip_replay = false;
   OptionFlags<truss::TrussParams> options;  // the truss option table's flags
+  RenderFlags render;                       // --render OUT
 };
 
 constexpr FileCommandText kText = {
@@ -59,6 +61,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
   const v1::TrussPlan& plan = response.plan();
 
   if (const int rc = WriteOutputFile(global, args.output, plan); rc != kOk) return rc;
+  if (const int rc = WriteTrussPicture(global, args.render, plan, &request); rc != kOk) return rc;
   int in_bin = 0, in_buffer = 0, not_placed = 0;
   for (const v1::TrussPartPlacement& p : plan.parts()) {
     in_bin += p.status() == v1::IN_BIN;
@@ -77,6 +80,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
                           {"in_bin", in_bin},             {"in_buffer", in_buffer},
                           {"not_placed", not_placed},     {"call_s", call_s},
                           {"plan_file", args.output},  {"exit_code", static_cast<int>(code)}};
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     nlohmann::json bins = nlohmann::json::array();
     for (const v1::TrussBin& b : plan.bins()) {
       bins.push_back({{"truss_id", b.truss_id()},
@@ -115,6 +119,7 @@ int RunTruss(const GlobalOptions& global, const TrussArgs& args) {
   std::cout << "buffer:      " << plan.buffer_events_size() << " events, at most "
             << plan.max_buffer_occupancy() << " parts at once\n";
   std::printf("time:        %.3f s (placement %.4f s)\n", call_s, plan.runtime_s());
+  if (!args.render.path.empty()) std::cout << "picture:     " << args.render.path << "\n";
   return code;
 }
 
@@ -124,6 +129,7 @@ Command RegisterTrussCommand(CLI::App& root, const GlobalOptions& global) {
   auto [sub, args] = FileCommand<TrussArgs>(root, kText);
   sub->add_flag("--skip-replay", args->skip_replay, "no physics replay of the bins");
   args->options.Add(sub, truss::TrussOptions(), "Truss options");
+  args->render.AddPathTo(sub, "--render", "also draw every bin: OUT.svg, OUT.png or OUT.html");
   return Bind(sub, global, args, RunTruss);
 }
 
