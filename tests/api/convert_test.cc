@@ -454,6 +454,8 @@ TEST(ConvertOrder, TheSmallGapsAreClosedNamingTheField) {
     EXPECT_EQ(o.status().code(), absl::StatusCode::kResourceExhausted);
     EXPECT_THAT(o.status().message(), HasSubstr("got 20000"));  // the order's total
   }
+}
+
 // The EUMOS 40509 options: the level, the EN 12195-1 preset and the dwell
 // reach the replay; with the transport test off their ranges are not checked.
 TEST(ConvertOptions, EumosOptionsReachTheReplay) {
