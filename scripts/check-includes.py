@@ -90,8 +90,10 @@ def main():
     graph = defaultdict(set)
     files = []
     for dirpath, dirnames, filenames in os.walk(src):
+        # Build trees (build/, build-asan/, build-fuzz/, ... and --build-dir) are not sources.
         dirnames[:] = [d for d in dirnames if not d.startswith(".") and
-                       os.path.realpath(os.path.join(dirpath, d)) != build and d != "build"]
+                       os.path.realpath(os.path.join(dirpath, d)) != build and d != "build" and
+                       not (os.path.realpath(dirpath) == src and d.startswith("build"))]
         for n in filenames:
             if n.endswith(SOURCE_EXT):
                 files.append(os.path.relpath(os.path.join(dirpath, n), src))
@@ -116,7 +118,8 @@ def main():
                     not rel.startswith("tests/"):
                 graph[folder].add(inc_folder)
             if roots is None:
-                if not rel.startswith("tests/"):
+                # fuzz/ is configured only with -DPALLETPLAN_FUZZ=ON (clang).
+                if not rel.startswith(("tests/", "fuzz/")):
                     problems.append(f"{rel}: belongs to no target of the build")
                 continue
             if not reachable(inc, roots):
