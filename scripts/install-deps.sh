@@ -25,6 +25,8 @@ BUILD_PACKAGES=(
   libsqlite3-dev sqlite3
   nlohmann-json3-dev libcli11-dev
   python3 python3-grpcio python3-grpc-tools grpc-proto
+  openssl
+  clang-14 libclang-rt-14-dev
   librsvg2-dev libjs-three fonts-dejavu-core libxml2-dev
   chromium  # tests: the 3D page of palletctl render in a real browser
 )
