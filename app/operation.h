@@ -1,7 +1,7 @@
 // What every use case of app/ shares: the limits it enforces, the progress
 // it reports and the sink it reports to. One use case per operation (plan a
-// pallet, verify a plan, sequence a plan, plan a truss job; next: plan a
-// multi-pallet order), each a function
+// pallet, plan a whole order, verify a plan, sequence a plan, plan a truss
+// job), each a function
 //   Result Operation(domain input, limits / options, StopToken, ProgressSink)
 // called by its doors: the gRPC handler and the job work function in
 // server/, palletbench, the tests. docs/LAYOUT.md.
@@ -12,6 +12,7 @@
 #include <string>
 
 #include "planner/order.h"
+#include "planner/stop_token.h"
 
 namespace palletplan::app {
 
@@ -39,6 +40,13 @@ struct Progress {
   int replay_total = 0;
   std::string transport_direction;  // transport test: direction running
   double transport_g = 0;           // and the level being tried (g)
+  // Whole orders: the pallet reporting (from 1), the pallets finished in
+  // this phase, the pallets of the order (0 while planning) and its lower
+  // bound on pallets.
+  int pallet = 0;
+  int pallets_done = 0;
+  int pallets_total = 0;
+  int pallets_lower_bound = 0;
 
   friend bool operator==(const Progress&, const Progress&) = default;
 };
@@ -53,10 +61,16 @@ void ForEachProgressField(P& p, F&& f) {
   f("best_score", p.best_score), f("runs_done", p.runs_done), f("runs_total", p.runs_total);
   f("replay_done", p.replay_done), f("replay_total", p.replay_total);
   f("transport_direction", p.transport_direction), f("transport_g", p.transport_g);
+  f("pallet", p.pallet), f("pallets_done", p.pallets_done), f("pallets_total", p.pallets_total);
+  f("pallets_lower_bound", p.pallets_lower_bound);
 }
 
 // Called from the operation's threads, as often as it likes; must be cheap
 // and thread-safe. Empty = none.
 using ProgressSink = std::function<void(const Progress&)>;
+
+// `stop`, with a deadline `time_limit_s` (an option of the request, s; 0 =
+// none) from now chained onto it: how a use case bounds its own work.
+StopSource TimeLimited(const StopToken& stop, double time_limit_s);
 
 }  // namespace palletplan::app

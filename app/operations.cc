@@ -11,15 +11,19 @@
 
 namespace palletplan::app {
 
-absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOptions& options,
-                                        StopToken stop, const ProgressSink& progress) {
+StopSource TimeLimited(const StopToken& stop, double time_limit_s) {
   std::optional<StopToken::Clock::time_point> deadline;
-  if (options.time_limit_s > 0) {
+  if (time_limit_s > 0) {
     deadline = StopToken::Clock::now() +
                std::chrono::milliseconds(std::max<int64_t>(
-                   1, static_cast<int64_t>(std::llround(options.time_limit_s * 1000))));
+                   1, static_cast<int64_t>(std::llround(time_limit_s * 1000))));
   }
-  const StopSource limited = StopSource::Linked(stop, deadline);
+  return StopSource::Linked(stop, deadline);
+}
+
+absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOptions& options,
+                                        StopToken stop, const ProgressSink& progress) {
+  const StopSource limited = TimeLimited(stop, options.time_limit_s);
   if (!progress) return PlanAndVerify(order, options, limited.token());
 
   Progress base;

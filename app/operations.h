@@ -30,6 +30,52 @@ namespace palletplan::app {
 absl::StatusOr<VerifiedPlan> PlanPallet(const Order& order, const PipelineOptions& options,
                                         StopToken stop, const ProgressSink& progress = {});
 
+// A whole order's plan: its pallets, each verified as PlanPallet verifies
+// one pallet, and the cases on none.
+struct VerifiedOrder {
+  std::string order_id;
+  Pallet pallet;
+  // One per pallet, in order. Each plan lists its own cases only
+  // (metrics.boxes_ordered = the cases given to it) and has no unplaced of
+  // its own: what a re-plan of the safety net left off is in `unplaced`.
+  std::vector<VerifiedPlan> pallets;
+  std::vector<Unplaced> unplaced;  // cases on no pallet, each with the reason
+  int lower_bound = 0;             // PalletLowerBound (planner/order_planner.h)
+  int64_t cases_ordered = 0;
+  double planning_s = 0;      // wall time of planning the pallets
+  double verification_s = 0;  // wall time of their replays and re-plans
+  double runtime_s = 0;       // the whole operation
+  StopReason stopped = StopReason::kNone;  // a stop cut the planning short
+  bool not_requested = false;              // options.verify was false
+
+  int64_t cases_placed() const;
+  int64_t cases_unplaced() const;
+  int stable_pallets() const;
+  int replanned_pallets() const;  // pallets whose replay found the first plan UNSTABLE
+  // Box volume on all pallets / (pallets x one pallet's load space); 0
+  // without pallets.
+  double utilisation() const;
+  // STABLE when every pallet is (and there is one); else UNSTABLE when a
+  // pallet is, else NOT_RUN; `reason` names the first pallet that is not
+  // STABLE ("pallet 2: UNSTABLE: ...").
+  Verdict verdict() const;
+  std::string verdict_reason() const;
+};
+
+// Plan a whole order: planner::PlanOrder (every case on a pallet, as few
+// pallets as it finds; `max_pallets` > 0 caps them), then for every pallet
+// the loading sequence and the verification of PlanPallet
+// (VerifyAndReplan: the replay with the transport test as options.replay
+// says, the safety net re-planning that pallet's own cases), stopped by
+// `stop` or at options.time_limit_s for the whole order. The pallets are
+// verified on options.beam.threads threads (0 = one per core, at most one
+// per pallet); the result does not depend on it. Progress: PLANNING with
+// `pallet` the one being planned, then VERIFYING with `pallet` the one
+// replaying (pallets_done / pallets_total). Errors as PlanPallet's.
+absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOptions& options,
+                                        int max_pallets, StopToken stop,
+                                        const ProgressSink& progress = {});
+
 // Verify a plan from anywhere against its order: the replay's report and the
 // order's limits the plan breaks (pallet weight, load on top, orientations,
 // more boxes than ordered). Errors: the replay's pre-checks

@@ -12,24 +12,10 @@ namespace palletplan {
 namespace {
 
 // Plans and sequences with `beam` (the robot constraint applied).
-Plan PlanAndSequence(const Order& order, const PipelineOptions& options, BeamSearchParams beam,
-                     StopToken stop, const ProgressFn& progress) {
-  if (options.robot_constraint) {
-    if (beam.algorithm == Algorithm::kSchuster)
-      beam.drop_filter = sequence::RobotPackableFilter(options.robot);
-    else
-      beam.loading_robot = options.robot;
-  }
-  Plan plan = PlanPallet(order, beam, stop, progress);
-  // The planner's seq is a gravity order; the sequencer turns it into an
-  // order the robot model can build, or says why there is none.
-  plan.robot = options.robot;
-  if (absl::Status s = sequence::ApplySequence(plan, options.robot); s.ok()) {
-    plan.robot_packable = true;
-  } else {
-    plan.robot_packable = false;
-    plan.sequence_note = std::string(s.message());
-  }
+Plan PlanAndSequence(const Order& order, const PipelineOptions& options,
+                     const BeamSearchParams& beam, StopToken stop, const ProgressFn& progress) {
+  Plan plan = PlanPallet(order, WithRobotConstraint(options, beam), stop, progress);
+  ApplyLoadingSequence(plan, options.robot);
   return plan;
 }
 
@@ -43,10 +29,39 @@ std::string AttemptText(const PlanAttempt& a) {
 
 }  // namespace
 
+BeamSearchParams WithRobotConstraint(const PipelineOptions& options, BeamSearchParams beam) {
+  if (options.robot_constraint) {
+    if (beam.algorithm == Algorithm::kSchuster)
+      beam.drop_filter = sequence::RobotPackableFilter(options.robot);
+    else
+      beam.loading_robot = options.robot;
+  }
+  return beam;
+}
+
+void ApplyLoadingSequence(Plan& plan, RobotModel robot) {
+  // The planner's seq is a gravity order; the sequencer turns it into an
+  // order the robot model can build, or says why there is none.
+  plan.robot = robot;
+  if (absl::Status s = sequence::ApplySequence(plan, robot); s.ok()) {
+    plan.robot_packable = true;
+  } else {
+    plan.robot_packable = false;
+    plan.sequence_note = std::string(s.message());
+  }
+}
+
 absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOptions& options,
                                            StopToken stop, const ProgressFn& progress) {
+  return VerifyAndReplan(order, PlanAndSequence(order, options, options.beam, stop, progress),
+                         options, stop, progress);
+}
+
+absl::StatusOr<VerifiedPlan> VerifyAndReplan(const Order& order, Plan first,
+                                             const PipelineOptions& options, StopToken stop,
+                                             const ProgressFn& progress) {
   VerifiedPlan out;
-  out.plan = PlanAndSequence(order, options, options.beam, stop, progress);
+  out.plan = std::move(first);
   if (!options.verify || out.plan.stopped != StopReason::kNone) {
     out.report.stopped = out.plan.stopped;
     out.not_requested = !options.verify;
@@ -70,9 +85,9 @@ absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOpt
     return report;
   };
 
-  absl::StatusOr<physics::StabilityReport> first = verify(out.plan, options.beam);
-  if (!first.ok()) return first.status();
-  out.report = *std::move(first);
+  absl::StatusOr<physics::StabilityReport> first_report = verify(out.plan, options.beam);
+  if (!first_report.ok()) return first_report.status();
+  out.report = *std::move(first_report);
 
   // Safety net: re-plan an UNSTABLE plan with stricter statics.
   BeamSearchParams last = options.beam;

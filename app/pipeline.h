@@ -59,8 +59,9 @@ struct PipelineOptions {
   // beam.drop_filter); LOOKAHEAD: the loading order is built as it plans
   // (beam.loading_robot).
   bool robot_constraint = true;
-  // Wall-clock limit of a plan pallet operation (app/plan_pallet.h), s,
-  // 0 = none: when it is reached the planning returns its best plan so far.
+  // Wall-clock limit of a plan pallet or plan order operation
+  // (app/operations.h), s, 0 = none: when it is reached the planning returns
+  // its best plan so far.
   // PlanAndVerify itself does not read it (its stop token does the stopping).
   double time_limit_s = 0;
 };
@@ -91,5 +92,28 @@ struct VerifiedPlan {
 // its UNSTABLE report. A plan whose replay failed is never returned STABLE.
 absl::StatusOr<VerifiedPlan> PlanAndVerify(const Order& order, const PipelineOptions& options,
                                            StopToken stop = {}, const ProgressFn& progress = {});
+
+// The pieces of PlanAndVerify, for callers that plan in their own way (a
+// whole order, app::PlanOrder): PlanAndVerify(order) is
+//   plan = PlanPallet(order, WithRobotConstraint(options, options.beam));
+//   ApplyLoadingSequence(plan, options.robot);
+//   VerifyAndReplan(order, plan, options).
+
+// `beam` with the robot constraint of `options` (robot_constraint):
+// SCHUSTER gets a drop filter, LOOKAHEAD builds the loading order as it plans.
+BeamSearchParams WithRobotConstraint(const PipelineOptions& options, BeamSearchParams beam);
+
+// Turns the planner's gravity order into a loading order for `robot`
+// (Plan::seq, Placement::approach, robot_packable; sequence_note when none).
+void ApplyLoadingSequence(Plan& plan, RobotModel robot);
+
+// The verifying half of PlanAndVerify: replays `first`, a sequenced plan of
+// `order` made with options.beam, and re-plans `order` when it is UNSTABLE,
+// as PlanAndVerify does (the same contract; `progress` reports the
+// re-plans). A stopped `first` (Plan::stopped) or options.verify off skips
+// the replay.
+absl::StatusOr<VerifiedPlan> VerifyAndReplan(const Order& order, Plan first,
+                                             const PipelineOptions& options, StopToken stop = {},
+                                             const ProgressFn& progress = {});
 
 }  // namespace palletplan

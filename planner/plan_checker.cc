@@ -137,4 +137,28 @@ std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
   return errors;
 }
 
+std::vector<std::string> CheckOrderPlan(const Order& order, const std::vector<const Plan*>& pallets,
+                                        const std::vector<Unplaced>& unplaced,
+                                        const CheckOptions& options) {
+  std::vector<std::string> errors;
+  CheckOptions each = options;
+  each.check_counts = false;  // the order's totals are checked below
+  std::map<std::string, int64_t> placed, left;
+  for (size_t k = 0; k < pallets.size(); ++k) {
+    for (const std::string& e : CheckPlan(order, *pallets[k], each))
+      errors.push_back(absl::StrCat("pallet ", k + 1, ": ", e));
+    for (const Placement& p : pallets[k]->placements) ++placed[p.sku];
+  }
+  if (!options.check_counts) return errors;
+  for (const Unplaced& u : unplaced) left[u.sku] += u.quantity;
+  for (const CaseType& c : order.case_types) {
+    if (options.counts_at_most ? placed[c.sku] > c.quantity
+                               : placed[c.sku] + left[c.sku] != c.quantity) {
+      errors.push_back(absl::StrCat("sku ", c.sku, ": ", placed[c.sku], " on the pallets + ",
+                                    left[c.sku], " unplaced, ordered ", c.quantity));
+    }
+  }
+  return errors;
+}
+
 }  // namespace palletplan

@@ -38,4 +38,12 @@ struct CheckOptions {
 std::vector<std::string> CheckPlan(const Order& order, const Plan& plan,
                                    const CheckOptions& options = {});
 
+// A whole order's plan (planner/order_planner.h): every pallet by CheckPlan
+// with `options` but the counts ("pallet 2: placement 4 ..."), and, with
+// options.check_counts, per sku the cases on all pallets plus `unplaced`
+// equal to those ordered (at most, with counts_at_most).
+std::vector<std::string> CheckOrderPlan(const Order& order, const std::vector<const Plan*>& pallets,
+                                        const std::vector<Unplaced>& unplaced,
+                                        const CheckOptions& options = {});
+
 }  // namespace palletplan
