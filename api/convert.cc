@@ -12,6 +12,7 @@
 #include "api/option_proto.h"
 #include "api/plan_reader.h"
 #include "physics/replay_options.h"
+#include "planner/metrics.h"
 #include "planner/beam_search_options.h"
 #include "planner/status.h"
 
@@ -96,7 +97,18 @@ RawOrder FromProto(const v1::PlanPalletRequest& request) {
     r.max_load_on_top_kg = item.max_load_on_top_kg();
     for (int up : item.allowed_up()) r.allowed_up.push_back(SideFromProto(up));
   }
+  raw.reject_unfit = request.reject_unfit();
   return raw;
+}
+
+v1::PlanPalletRequest PalletRequestOf(const v1::PlanOrderRequest& request) {
+  // The shared fields have the same numbers and types (order_request_test
+  // checks it), so the wire bytes carry every one of them over; max_pallets
+  // is unknown to PlanPalletRequest and dropped.
+  v1::PlanPalletRequest out;
+  out.ParseFromString(request.SerializeAsString());
+  out.DiscardUnknownFields();
+  return out;
 }
 
 // ---------------------------------------------------------------- options
@@ -174,6 +186,14 @@ v1::Verification ToProto(const physics::StabilityReport& r) {
   return v;
 }
 
+v1::Unplaced ToProto(const Unplaced& u) {
+  v1::Unplaced o;
+  o.set_sku(u.sku);
+  o.set_quantity(static_cast<int32_t>(std::min<int64_t>(u.quantity, INT32_MAX)));
+  o.set_reason(u.reason);
+  return o;
+}
+
 v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report) {
   v1::Plan p;
   p.set_order_id(plan.order_id);
@@ -193,12 +213,7 @@ v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report) {
     o->set_weight_kg(static_cast<double>(pl.weight_g) / 1000.0);
     o->set_approach(ToProto(pl.approach));
   }
-  for (const Unplaced& u : plan.unplaced) {
-    v1::Unplaced* o = p.add_unplaced();
-    o->set_sku(u.sku);
-    o->set_quantity(static_cast<int32_t>(std::min<int64_t>(u.quantity, INT32_MAX)));
-    o->set_reason(u.reason);
-  }
+  for (const Unplaced& u : plan.unplaced) *p.add_unplaced() = ToProto(u);
   v1::Metrics* m = p.mutable_metrics();
   m->set_boxes_ordered(static_cast<int32_t>(plan.metrics.boxes_ordered));
   m->set_boxes_stacked(static_cast<int32_t>(plan.metrics.boxes_stacked));
@@ -208,6 +223,7 @@ v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report) {
   m->set_runtime_s(plan.metrics.runtime_s);
   m->set_best_k(plan.best_k);
   m->set_stopped(ToProto(plan.stopped));
+  m->set_utilisation(Utilisation(plan));
   *p.mutable_verification() = ToProto(report);
   p.set_robot_model(ToProto(plan.robot));
   p.set_robot_packable(plan.robot_packable);
@@ -221,6 +237,31 @@ v1::Plan ToProto(const VerifiedPlan& verified) {
   p.mutable_verification()->set_retry_note(verified.retry_note);
   p.mutable_verification()->set_not_requested(verified.not_requested);
   return p;
+}
+
+v1::PlanOrderResponse ToProto(const app::VerifiedOrder& order) {
+  v1::PlanOrderResponse out;
+  out.set_order_id(order.order_id);
+  *out.mutable_pallet() = ToProto(order.pallet);
+  for (const VerifiedPlan& p : order.pallets) *out.add_pallets() = ToProto(p);
+  for (const Unplaced& u : order.unplaced) *out.add_unplaced() = ToProto(u);
+  v1::OrderMetrics* m = out.mutable_metrics();
+  m->set_pallets(static_cast<int32_t>(order.pallets.size()));
+  m->set_lower_bound(order.lower_bound);
+  m->set_cases_ordered(static_cast<int32_t>(order.cases_ordered));
+  m->set_cases_placed(static_cast<int32_t>(order.cases_placed()));
+  m->set_cases_unplaced(static_cast<int32_t>(order.cases_unplaced()));
+  m->set_utilisation(order.utilisation());
+  m->set_stable_pallets(order.stable_pallets());
+  m->set_replanned_pallets(order.replanned_pallets());
+  m->set_planning_s(order.planning_s);
+  m->set_verification_s(order.verification_s);
+  m->set_runtime_s(order.runtime_s);
+  m->set_stopped(ToProto(order.stopped));
+  out.set_verdict(ToProto(order.verdict()));
+  out.set_reason(order.verdict_reason());
+  out.set_not_requested(order.not_requested);
+  return out;
 }
 
 // ---------------------------------------------------------------- plan in

@@ -19,6 +19,7 @@
 #include "physics/replay.h"
 #include "planner/order.h"
 #include "planner/plan.h"
+#include "app/operations.h"
 #include "app/pipeline.h"
 
 namespace palletplan {
@@ -30,6 +31,11 @@ namespace palletplan {
 // BuildOrder names the field.
 RawOrder FromProto(const v1::PlanPalletRequest& request);
 RawPallet FromProto(const v1::Pallet& pallet);
+
+// The PlanPalletRequest of a whole order's request: every field but
+// max_pallets (PlanOrderRequest has each field of PlanPalletRequest under
+// the same name and number).
+v1::PlanPalletRequest PalletRequestOf(const v1::PlanOrderRequest& request);
 
 // ---- Options (inbound): defaults and clipping live here, and only here ----
 
@@ -54,12 +60,17 @@ absl::StatusOr<physics::ReplayParams> FromProto(const v1::ReplayOptions& options
 // ---- Plan (outbound) ----
 
 v1::Pallet ToProto(const Pallet& pallet);
+v1::Unplaced ToProto(const Unplaced& unplaced);
 v1::Verification ToProto(const physics::StabilityReport& report);
 // The docs/FORMATS.md plan shape: placements (with sku, seq, position, extents,
-// orientation, mass), unplaced, metrics and the replay report.
+// orientation, mass), unplaced, metrics (with the utilisation) and the replay
+// report.
 v1::Plan ToProto(const Plan& plan, const physics::StabilityReport& report);
 // The same for the pipeline's answer (Verification.not_requested included).
 v1::Plan ToProto(const VerifiedPlan& verified);
+// A whole order's answer: every pallet as above, the order's unplaced cases,
+// metrics and verdict.
+v1::PlanOrderResponse ToProto(const app::VerifiedOrder& order);
 
 // ---- Plan (inbound, VerifyPlan and plan files) ----
 

@@ -26,9 +26,13 @@ const char* JobStateProtoName(v1::JobState state) {
   return s ? JobStateName(*s) : "UNSPECIFIED";
 }
 
-v1::JobKind ToProto(JobKind kind) {
-  return kind == JobKind::kTruss ? v1::JOB_KIND_TRUSS : v1::JOB_KIND_PALLET;
-}
+namespace {
+constexpr EnumPair<JobKind, v1::JobKind> kKinds[] = {{JobKind::kPallet, v1::JOB_KIND_PALLET},
+                                                      {JobKind::kTruss, v1::JOB_KIND_TRUSS},
+                                                      {JobKind::kOrder, v1::JOB_KIND_ORDER}};
+}  // namespace
+
+v1::JobKind ToProto(JobKind kind) { return ToWire(kKinds, kind, v1::JOB_KIND_UNSPECIFIED); }
 
 v1::JobProgress ToProto(const JobProgress& p) {
   v1::JobProgress out;
@@ -80,6 +84,7 @@ v1::Job ToProto(const Job& job) {
     v1::JobRequest request;
     if (request.ParseFromString(job.request)) {
       if (request.has_pallet()) out.set_order_id(request.pallet().order_id());
+      if (request.has_order()) out.set_order_id(request.order().order_id());
     }
   }
   return out;

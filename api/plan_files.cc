@@ -143,8 +143,12 @@ absl::Status ParseJson(absl::string_view json, absl::string_view source,
   return Parse(json, source, /*ignore_unknown=*/false, message);
 }
 
-absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan) {
-  ASSIGN_OR_RETURN(std::string text, ReadWholeFile(path));
+namespace {
+
+// ReadForeignPlanFile of the text `text` of file `path`, into `plan` (a Plan
+// or a PlanOrderResponse).
+absl::StatusOr<std::string> ParseForeignPlan(const std::string& text, const std::string& path,
+                                             google::protobuf::Message* plan) {
   const absl::Status strict = Parse(text, path, /*ignore_unknown=*/false, plan);
   if (strict.ok()) return std::string();
   if (!absl::StrContains(strict.message(), "Cannot find field")) return strict;
@@ -173,6 +177,28 @@ absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Pla
   }
   RETURN_IF_ERROR(Parse(text, path, /*ignore_unknown=*/true, plan));
   return absl::StrJoin(survey.unknown_keys, ", ");
+}
+
+}  // namespace
+
+absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan) {
+  ASSIGN_OR_RETURN(const std::string text, ReadWholeFile(path));
+  return ParseForeignPlan(text, path, plan);
+}
+
+absl::StatusOr<AnyPlanFile> ReadOrderOrPlanFile(const std::string& path) {
+  ASSIGN_OR_RETURN(const std::string text, ReadWholeFile(path));
+  AnyPlanFile out;
+  // A whole order's plan is the object with "pallets"; a Plan has no such key.
+  google::protobuf::Struct json;
+  google::protobuf::util::JsonParseOptions lenient;
+  lenient.ignore_unknown_fields = true;
+  out.whole_order = google::protobuf::util::JsonStringToMessage(text, &json, lenient).ok() &&
+                    json.fields().count("pallets") > 0;
+  google::protobuf::Message* target =
+      out.whole_order ? static_cast<google::protobuf::Message*>(&out.order) : &out.plan;
+  ASSIGN_OR_RETURN(out.ignored, ParseForeignPlan(text, path, target));
+  return out;
 }
 
 std::string ToJson(const google::protobuf::Message& message, bool pretty) {
@@ -212,10 +238,15 @@ absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Mess
   return absl::OkStatus();
 }
 
-absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path) {
-  v1::PlanPalletRequest request;
+absl::StatusOr<v1::PlanOrderRequest> ReadOrderRequestFile(const std::string& path) {
+  v1::PlanOrderRequest request;
   RETURN_IF_ERROR(ReadJsonFile(path, &request));
   return request;
+}
+
+absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path) {
+  ASSIGN_OR_RETURN(const v1::PlanOrderRequest request, ReadOrderRequestFile(path));
+  return PalletRequestOf(request);
 }
 
 absl::StatusOr<RawOrder> ReadOrderFile(const std::string& path) {
@@ -243,10 +274,11 @@ absl::Status WritePlanFile(const std::string& path, const Plan& plan,
 }
 
 absl::Status WritePlanFile(const std::string& path, const VerifiedPlan& verified) {
-  v1::Plan plan = ToProto(verified.plan, verified.report);
-  plan.mutable_verification()->set_attempts(static_cast<int>(verified.attempts.size()));
-  plan.mutable_verification()->set_retry_note(verified.retry_note);
-  return WriteJsonFile(path, plan);
+  return WriteJsonFile(path, ToProto(verified));
+}
+
+absl::Status WritePlanFile(const std::string& path, const app::VerifiedOrder& order) {
+  return WriteJsonFile(path, ToProto(order));
 }
 
 }  // namespace palletplan

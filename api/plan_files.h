@@ -1,6 +1,8 @@
 // Order and plan files: the canonical protobuf JSON of the API messages
 // (docs/FORMATS.md), field names kept in snake_case. An order file is a
-// palletplan.v1.PlanPalletRequest, a plan file a palletplan.v1.Plan.
+// palletplan.v1.PlanOrderRequest (a PlanPalletRequest plus max_pallets), a
+// plan file a palletplan.v1.PlanOrderResponse (a whole order's pallets) or a
+// palletplan.v1.Plan (one pallet).
 //
 // Reading rejects unknown fields and malformed JSON with INVALID_ARGUMENT
 // naming the file (a misspelt limit in an order must not be dropped
@@ -21,6 +23,7 @@
 #include "physics/replay.h"
 #include "planner/order.h"
 #include "planner/plan.h"
+#include "app/operations.h"
 #include "app/pipeline.h"
 
 namespace palletplan {
@@ -47,7 +50,21 @@ absl::Status WriteJsonFile(const std::string& path, const google::protobuf::Mess
 // nests deeper than 32 levels is an error (it cannot be checked).
 absl::StatusOr<std::string> ReadForeignPlanFile(const std::string& path, v1::Plan* plan);
 
+// A plan file of either shape, read as ReadForeignPlanFile reads a Plan: a
+// whole order's (a JSON object with "pallets": PlanOrderResponse) or one
+// pallet's (Plan: what palletplan wrote before whole orders, and other
+// planners). `ignored` as ReadForeignPlanFile returns it.
+struct AnyPlanFile {
+  bool whole_order = false;     // `order` is filled, else `plan`
+  v1::PlanOrderResponse order;
+  v1::Plan plan;
+  std::string ignored;
+};
+absl::StatusOr<AnyPlanFile> ReadOrderOrPlanFile(const std::string& path);
+
 // An order file with its options.
+absl::StatusOr<v1::PlanOrderRequest> ReadOrderRequestFile(const std::string& path);
+// The same for one pallet (max_pallets, meaningless there, is dropped).
 absl::StatusOr<v1::PlanPalletRequest> ReadPlanRequestFile(const std::string& path);
 // An order file as raw input for BuildOrder (the options are not read).
 absl::StatusOr<RawOrder> ReadOrderFile(const std::string& path);
@@ -65,5 +82,7 @@ absl::Status WritePlanFile(const std::string& path, const Plan& plan,
 // The same for a pipeline's answer, with the safety net's attempts and note
 // (verification.attempts, retry_note); palletbench's plan files.
 absl::Status WritePlanFile(const std::string& path, const VerifiedPlan& verified);
+// A whole order's plan file (the PlanOrderResponse of ToProto).
+absl::Status WritePlanFile(const std::string& path, const app::VerifiedOrder& order);
 
 }  // namespace palletplan

@@ -48,6 +48,19 @@ absl::StatusOr<PalletRequest> ReadPalletRequest(const v1::PlanPalletRequest& req
   return PalletRequest{std::move(order), std::move(options->pipeline)};
 }
 
+absl::StatusOr<OrderRequest> ReadPlanOrderRequest(const v1::PlanOrderRequest& request,
+                                                  const app::Limits& limits,
+                                                  const PipelineOptions& defaults,
+                                                  absl::string_view prefix) {
+  if (request.max_pallets() < 0) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        prefix, "max_pallets: must be >= 0 (0 = no limit), got ", request.max_pallets()));
+  }
+  ASSIGN_OR_RETURN(PalletRequest in,
+                   ReadPalletRequest(PalletRequestOf(request), limits, defaults, prefix));
+  return OrderRequest{std::move(in.order), std::move(in.options), request.max_pallets()};
+}
+
 namespace {
 
 absl::Status CheckPlanSize(const v1::Plan& plan, const app::Limits& limits) {

@@ -42,6 +42,8 @@ absl::StatusOr<Order> ReadOrderRequest(const v1::PlanPalletRequest& request,
                                        const app::Limits& limits, absl::string_view prefix);
 
 // PlanPallet (and a pallet job): the order and its options over `defaults`.
+// A case that fits no pallet stays in the order, for the planner to report
+// unplaced, unless request.reject_unfit.
 struct PalletRequest {
   Order order;
   PipelineOptions options;
@@ -50,6 +52,18 @@ absl::StatusOr<PalletRequest> ReadPalletRequest(const v1::PlanPalletRequest& req
                                                 const app::Limits& limits,
                                                 const PipelineOptions& defaults,
                                                 absl::string_view prefix = "");
+
+// PlanOrder (and an order job): the order, its options over `defaults` as
+// ReadPalletRequest reads them, and max_pallets (>= 0; 0 = no limit).
+struct OrderRequest {
+  Order order;
+  PipelineOptions options;
+  int max_pallets = 0;
+};
+absl::StatusOr<OrderRequest> ReadPlanOrderRequest(const v1::PlanOrderRequest& request,
+                                                  const app::Limits& limits,
+                                                  const PipelineOptions& defaults,
+                                                  absl::string_view prefix = "");
 
 // VerifyPlan: the order, the plan read against it ("plan." fields) and the
 // replay options over `defaults` ("replay." fields).

@@ -20,11 +20,15 @@ std::optional<JobState> ParseJobState(std::string_view name) {
   return std::nullopt;
 }
 
-const char* JobKindName(JobKind k) { return k == JobKind::kTruss ? "TRUSS" : "PALLET"; }
+const char* JobKindName(JobKind k) {
+  static constexpr const char* kNames[] = {"PALLET", "TRUSS", "ORDER"};
+  return kNames[static_cast<int>(k)];
+}
 
 std::optional<JobKind> ParseJobKind(std::string_view name) {
-  if (name == "PALLET") return JobKind::kPallet;
-  if (name == "TRUSS") return JobKind::kTruss;
+  for (JobKind k : {JobKind::kPallet, JobKind::kTruss, JobKind::kOrder}) {
+    if (name == JobKindName(k)) return k;
+  }
   return std::nullopt;
 }
 

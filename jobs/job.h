@@ -1,7 +1,7 @@
 // Durable jobs: the job record every JobStore keeps and the JobRunner runs.
 //
 // A job is an opaque request (the serialized palletplan.v1.JobRequest: a
-// pallet order or a truss job) plus its lifecycle. The store and the runner
+// whole order, a pallet order or a truss job) plus its lifecycle. The store and the runner
 // never look inside the request or the result bytes; palletd's work function
 // does. No gRPC, no protobuf here.
 //
@@ -37,8 +37,8 @@ inline bool IsTerminal(JobState s) {
 }
 
 // What the request bytes hold.
-enum class JobKind { kPallet = 0, kTruss = 1 };
-const char* JobKindName(JobKind k);  // "PALLET", "TRUSS"
+enum class JobKind { kPallet = 0, kTruss = 1, kOrder = 2 };
+const char* JobKindName(JobKind k);  // "PALLET", "TRUSS", "ORDER"
 std::optional<JobKind> ParseJobKind(std::string_view name);
 
 // Progress of a running job, as the watchers see it: what its operation

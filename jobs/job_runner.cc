@@ -319,10 +319,11 @@ void JobRunner::WorkerLoop(int index) {
 void JobRunner::OnProgress(Running& r, const JobProgress& p) {
   const int64_t now = SteadyMs();
   absl::MutexLock l(&r.mu);
-  const bool phase_changed = p.phase != r.latest.phase;
+  // A new phase, or one more pallet of a whole order done, is always published.
+  const bool step_changed = p.phase != r.latest.phase || p.pallets_done != r.latest.pallets_done;
   r.latest = p;
   r.persist_pending = true;
-  if (phase_changed || now - r.last_publish_ms >= options_.progress_interval_ms) {
+  if (step_changed || now - r.last_publish_ms >= options_.progress_interval_ms) {
     r.last_publish_ms = now;
     Publish(r.id, JobState::kRunning, p, absl::OkStatus(), r.attempts);
   }

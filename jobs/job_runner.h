@@ -18,8 +18,9 @@
 //   (A job running in another replica sees the cancel at its next lease
 //   renewal.)
 // - Progress reported by the WorkFn reaches watchers at most every
-//   progress_interval_ms per job (a change of phase is always published) and
-//   is persisted in the store every progress_persist_interval_ms.
+//   progress_interval_ms per job (a change of phase, or of a whole order's
+//   pallets_done, is always published) and is persisted in the store every
+//   progress_persist_interval_ms.
 //
 // Thread safety: every public method may be called from any thread.
 #pragma once

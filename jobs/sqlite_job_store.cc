@@ -34,7 +34,7 @@ CREATE TABLE IF NOT EXISTS jobs(
   id               TEXT PRIMARY KEY,
   idempotency_key  TEXT UNIQUE,             -- NULL = none
   client_id        TEXT NOT NULL,
-  kind             TEXT NOT NULL,           -- PALLET, TRUSS
+  kind             TEXT NOT NULL,           -- PALLET, TRUSS, ORDER
   request          BLOB NOT NULL,
   request_hash     INTEGER NOT NULL,        -- FNV-1a 64 as signed
   state            TEXT NOT NULL,           -- QUEUED RUNNING SUCCEEDED FAILED CANCELLED

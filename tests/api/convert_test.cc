@@ -6,6 +6,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "planner/metrics.h"
 
 namespace palletplan {
 namespace {
@@ -264,6 +265,8 @@ TEST(ConvertPlan, ToProtoCarriesEveryFieldInFormatsUnits) {
   EXPECT_EQ(p.metrics().stack_density(), 0.75);
   EXPECT_EQ(p.metrics().best_k(), 6);
   EXPECT_EQ(p.metrics().stopped(), v1::STOP_DEADLINE);
+  EXPECT_GT(p.metrics().utilisation(), 0);
+  EXPECT_DOUBLE_EQ(p.metrics().utilisation(), Utilisation(plan));
   EXPECT_EQ(p.verification().verdict(), v1::STABLE);
   ASSERT_EQ(p.verification().boxes_size(), 1);
   EXPECT_EQ(p.verification().boxes(0).index(), 1);

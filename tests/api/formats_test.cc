@@ -15,6 +15,7 @@
 #include "gtest/gtest.h"
 #include "palletplan/v1/pallet.pb.h"
 #include "palletplan/v1/truss.pb.h"
+#include "planner/plan_checker.h"
 #include "planner/truss/truss_json.h"
 
 namespace palletplan {
@@ -39,7 +40,7 @@ class FormatsTest : public ::testing::Test {
  protected:
   void SetUp() override {
     examples_ = Examples();
-    for (const char* kind : {"order", "plan", "truss_job", "truss_plan"}) {
+    for (const char* kind : {"order", "plan", "order_plan", "truss_job", "truss_plan"}) {
       ASSERT_TRUE(examples_.count(kind)) << "docs/FORMATS.md has no example " << kind;
     }
   }
@@ -74,6 +75,64 @@ TEST_F(FormatsTest, ThePlanExampleReadsAgainstTheOrderExample) {
                           "\"weight_kg\"", "\"unplaced\"", "\"metrics\"", "\"verification\""}) {
     EXPECT_NE(written.find(key), std::string::npos) << key;
   }
+}
+
+// The order example is a whole order's request too (PlanOrder, order jobs).
+TEST_F(FormatsTest, TheOrderExampleIsAValidWholeOrder) {
+  v1::PlanOrderRequest request;
+  ASSERT_TRUE(ParseJson(examples_["order"], "order", &request).ok());
+  absl::StatusOr<OrderRequest> in = ReadPlanOrderRequest(request, app::Limits(), PipelineOptions());
+  ASSERT_TRUE(in.ok()) << in.status();
+  EXPECT_EQ(in->order.total_boxes(), 12);
+  EXPECT_EQ(in->max_pallets, 0);
+}
+
+// The whole-order plan example: every pallet reads against the order
+// example, and pallets + unplaced account for every case of it.
+TEST_F(FormatsTest, TheOrderPlanExampleReadsPalletByPalletAgainstTheOrderExample) {
+  v1::PlanPalletRequest order_request;
+  ASSERT_TRUE(ParseJson(examples_["order"], "order", &order_request).ok());
+  absl::StatusOr<Order> order = ReadOrderRequest(order_request, app::Limits(), "");
+  ASSERT_TRUE(order.ok()) << order.status();
+  v1::PlanOrderResponse example;
+  const absl::Status parsed = ParseJson(examples_["order_plan"], "order_plan", &example);
+  ASSERT_TRUE(parsed.ok()) << parsed;
+  ASSERT_EQ(example.pallets_size(), 2);
+  app::VerifiedOrder read;
+  read.order_id = example.order_id();
+  read.pallet = order->pallet;
+  read.cases_ordered = order->total_boxes();
+  read.lower_bound = example.metrics().lower_bound();
+  std::vector<const Plan*> pallets;
+  for (const v1::Plan& p : example.pallets()) {
+    absl::StatusOr<Plan> plan = FromProto(p, *order);
+    ASSERT_TRUE(plan.ok()) << plan.status();
+    VerifiedPlan& v = read.pallets.emplace_back();
+    v.plan = *std::move(plan);
+    v.plan.unplaced.clear();
+    v.report = FromProto(p.verification());
+    EXPECT_EQ(v.report.verdict, Verdict::kStable);
+  }
+  for (const VerifiedPlan& v : read.pallets) pallets.push_back(&v.plan);
+  for (const v1::Unplaced& u : example.unplaced())
+    read.unplaced.push_back({u.sku(), u.quantity(), u.reason()});
+  CheckOptions rules;
+  rules.check_support = false;  // two lonely boxes: the shape, not a plan
+  EXPECT_TRUE(CheckOrderPlan(*order, pallets, read.unplaced, rules).empty());
+  EXPECT_EQ(read.cases_placed(), example.metrics().cases_placed());
+  EXPECT_EQ(read.cases_unplaced(), example.metrics().cases_unplaced());
+  EXPECT_EQ(example.verdict(), v1::STABLE);
+  // And the writer writes every key of the example.
+  const std::string written = ToJson(ToProto(read));
+  for (const char* key : {"\"pallets\"", "\"unplaced\"", "\"lower_bound\"", "\"cases_placed\"",
+                          "\"utilisation\"", "\"stable_pallets\"", "\"verdict\"",
+                          "\"reason\"", "\"verification_s\""}) {
+    EXPECT_NE(written.find(key), std::string::npos) << key;
+  }
+  v1::PlanOrderResponse again;
+  ASSERT_TRUE(ParseJson(written, "ToProto(VerifiedOrder)", &again).ok());
+  EXPECT_EQ(again.metrics().cases_unplaced(), 9);
+  EXPECT_EQ(again.pallets(1).placements(0).turned(), true);
 }
 
 // Both truss job readers (the proto JSON of palletctl, PlanTruss and jobs; the
