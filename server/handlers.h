@@ -10,6 +10,8 @@
 // DEADLINE_EXCEEDED / CANCELLED (the work is stopped within 100 ms).
 #pragma once
 
+#include <chrono>
+
 #include "absl/status/statusor.h"
 #include "palletplan/v1/pallet.pb.h"
 #include "palletplan/v1/sequence.pb.h"
@@ -30,6 +32,15 @@ using Handler = absl::StatusOr<UnaryCall::Work>(const ServiceEnv& env, const Cal
 // PalletService.PlanPallet: app::PlanPallet. Also INTERNAL when the replay
 // rejects the planner's own plan.
 Handler<v1::PlanPalletRequest, v1::PlanPalletResponse> HandlePlanPallet;
+
+// PalletService.PlanOrder: app::PlanOrder, a whole order on pallets. Also
+// INTERNAL when the replay rejects the planner's own plan.
+Handler<v1::PlanOrderRequest, v1::PlanOrderResponse> HandlePlanOrder;
+
+// The time limit of a call's options (PlanOptions.time_limit_s, s; 0 =
+// none) counts from the end of validation, the wait for a worker included:
+// what is left of it at `validated` + the wait (at least 1 ms).
+double TimeLimitLeft(double time_limit_s, std::chrono::steady_clock::time_point validated);
 
 // PalletService.VerifyPlan: app::VerifyPlan, a plan from anywhere against its
 // order. Also INVALID_ARGUMENT for the replay's pre-checks ("plan: ...":

@@ -122,8 +122,10 @@ grpc::Status JobServiceImpl::SubmitJob(grpc::ServerContext* context,
       return absl::InvalidArgumentError(
           absl::StrCat("client_id: at most ", kMaxKeyLength, " bytes"));
     }
-    if (request->job().has_pallet()) {
-      absl::StrAppend(&line.fields(), " order_id=", request->job().pallet().order_id());
+    if (request->job().has_pallet() || request->job().has_order()) {
+      absl::StrAppend(&line.fields(), " order_id=",
+                      request->job().has_order() ? request->job().order().order_id()
+                                                 : request->job().pallet().order_id());
     }
     ASSIGN_OR_RETURN(const JobKind kind, ValidateJobRequest(request->job(), env_));
     NewJob job;

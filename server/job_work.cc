@@ -12,6 +12,7 @@ namespace palletplan::jobs {
 namespace {
 
 constexpr char kPallet[] = "job.pallet.";
+constexpr char kOrder[] = "job.order.";
 constexpr char kTruss[] = "job.truss.";
 
 absl::StatusOr<TrussRequest> ReadTrussJob(const v1::TrussJobSpec& spec, const JobWorkEnv& env) {
@@ -39,6 +40,17 @@ absl::StatusOr<std::string> RunPallet(const v1::PlanPalletRequest& request, cons
   return result.SerializeAsString();
 }
 
+absl::StatusOr<std::string> RunOrder(const v1::PlanOrderRequest& request, const JobWorkEnv& env,
+                                     StopToken stop, const ProgressSink& progress) {
+  ASSIGN_OR_RETURN(const OrderRequest in,
+                   ReadPlanOrderRequest(request, env.limits, env.pipeline_defaults, kOrder));
+  ASSIGN_OR_RETURN(const app::VerifiedOrder order,
+                   app::PlanOrder(in.order, in.options, in.max_pallets, std::move(stop), progress));
+  v1::JobResult result;
+  *result.mutable_order() = ToProto(order);
+  return result.SerializeAsString();
+}
+
 absl::StatusOr<std::string> RunTruss(const v1::TrussJobSpec& spec, const JobWorkEnv& env,
                                      StopToken stop, const ProgressSink& progress) {
   ASSIGN_OR_RETURN(const TrussRequest in, ReadTrussJob(spec, env));
@@ -57,13 +69,19 @@ absl::StatusOr<JobKind> ValidateJobRequest(const v1::JobRequest& request, const 
       RETURN_IF_ERROR(
           ReadPalletRequest(request.pallet(), env.limits, env.pipeline_defaults, kPallet).status());
       return JobKind::kPallet;
+    case v1::JobRequest::kOrder:
+      RETURN_IF_ERROR(
+          ReadPlanOrderRequest(request.order(), env.limits, env.pipeline_defaults, kOrder)
+              .status());
+      return JobKind::kOrder;
     case v1::JobRequest::kTruss:
       RETURN_IF_ERROR(ReadTrussJob(request.truss(), env).status());
       return JobKind::kTruss;
     case v1::JobRequest::PAYLOAD_NOT_SET:
       break;
   }
-  return absl::InvalidArgumentError("job: required, one of job.pallet or job.truss");
+  return absl::InvalidArgumentError(
+      "job: required, one of job.order, job.pallet or job.truss");
 }
 
 WorkFn MakeJobWork(JobWorkEnv env) {
@@ -75,6 +93,7 @@ WorkFn MakeJobWork(JobWorkEnv env) {
     }
     switch (request.payload_case()) {
       case v1::JobRequest::kPallet: return RunPallet(request.pallet(), env, stop, progress);
+      case v1::JobRequest::kOrder: return RunOrder(request.order(), env, stop, progress);
       case v1::JobRequest::kTruss: return RunTruss(request.truss(), env, stop, progress);
       case v1::JobRequest::PAYLOAD_NOT_SET: break;
     }

@@ -18,14 +18,15 @@ struct JobWorkEnv {
 };
 
 // Checks a submitted job as the RPC of its kind checks its request:
-// INVALID_ARGUMENT naming the field under "job.pallet." / "job.truss."
-// ("job.pallet.items[3].length_mm: must be > 0, got -5"), RESOURCE_EXHAUSTED
+// INVALID_ARGUMENT naming the field under "job.order." / "job.pallet." /
+// "job.truss." ("job.pallet.items[3].length_mm: must be > 0, got -5"), RESOURCE_EXHAUSTED
 // over the limits. Returns the job's kind.
 absl::StatusOr<JobKind> ValidateJobRequest(const v1::JobRequest& request, const JobWorkEnv& env);
 
 // The work of a job whose request bytes are a serialized v1::JobRequest; the
-// result bytes are a serialized v1::JobResult (the PlanPalletResponse of the
-// order, or the truss plan). A pallet job runs app::PlanPallet, a truss job
+// result bytes are a serialized v1::JobResult (the PlanOrderResponse of a
+// whole order, the PlanPalletResponse of a pallet order, or the truss plan).
+// An order job runs app::PlanOrder, a pallet job app::PlanPallet, a truss job
 // app::PlanTruss, with the job's stop and progress sink (see
 // app/operations.h for the phases). The stop ends planning with the best
 // plan so far; options.time_limit_s also stops the planning, which then

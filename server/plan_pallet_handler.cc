@@ -11,6 +11,13 @@
 
 namespace palletplan {
 
+double TimeLimitLeft(double time_limit_s, std::chrono::steady_clock::time_point validated) {
+  if (time_limit_s <= 0) return time_limit_s;
+  const double waited =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - validated).count();
+  return std::max(1e-3, time_limit_s - waited);
+}
+
 absl::StatusOr<UnaryCall::Work> HandlePlanPallet(const ServiceEnv& env, const CallContext& call,
                                                  const v1::PlanPalletRequest& request,
                                                  v1::PlanPalletResponse* response,
@@ -22,13 +29,7 @@ absl::StatusOr<UnaryCall::Work> HandlePlanPallet(const ServiceEnv& env, const Ca
   auto input = std::make_shared<PalletRequest>(std::move(in));
   const auto validated = std::chrono::steady_clock::now();
   return [input, validated, &call, response, log]() -> absl::Status {
-    // The time limit counts from the end of validation, the wait for a
-    // worker included (PlanOptions.time_limit_s).
-    if (input->options.time_limit_s > 0) {
-      const double waited =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - validated).count();
-      input->options.time_limit_s = std::max(1e-3, input->options.time_limit_s - waited);
-    }
+    input->options.time_limit_s = TimeLimitLeft(input->options.time_limit_s, validated);
     ASSIGN_OR_RETURN(const VerifiedPlan verified,
                      app::PlanPallet(input->order, input->options, call.stop()));
     log->stacked = verified.plan.metrics.boxes_stacked;

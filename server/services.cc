@@ -39,6 +39,7 @@ class PalletService final : public EnvService<v1::PalletService::CallbackService
  public:
   using EnvService::EnvService;
   PALLETPLAN_UNARY_METHOD(PlanPallet, v1::PlanPalletRequest, v1::PlanPalletResponse)
+  PALLETPLAN_UNARY_METHOD(PlanOrder, v1::PlanOrderRequest, v1::PlanOrderResponse)
   PALLETPLAN_UNARY_METHOD(VerifyPlan, v1::VerifyPlanRequest, v1::VerifyPlanResponse)
 };
 
@@ -59,7 +60,7 @@ class TrussService final : public EnvService<v1::TrussService::CallbackService> 
 }  // namespace
 
 absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) {
-  // palletplan.v1.PalletService: PlanPallet, VerifyPlan.
+  // palletplan.v1.PalletService: PlanPallet, PlanOrder, VerifyPlan.
   registry->Add(std::make_unique<PalletService>(env), "palletplan.v1.PalletService");
 
   // palletplan.v1.JobService: durable jobs (SQLite store, job workers).

@@ -43,6 +43,10 @@ palletplan_test(palletd_test SOURCES palletd_test.cc
   DISCOVER DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 add_dependencies(palletd_test server_test_reflection_headers)
 
+palletplan_test(plan_order_rpc_test SOURCES plan_order_rpc_test.cc
+  LINK palletplan::server GTest::gmock
+  DISCOVER DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+
 palletplan_test(server_runtime_test SOURCES runtime_test.cc LINK palletplan::server)
 
 palletplan_test(palletd_process_test SOURCES palletd_process_test.cc
