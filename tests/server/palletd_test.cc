@@ -351,8 +351,13 @@ INSTANTIATE_TEST_SUITE_P(
                    r->mutable_items(1)->add_allowed_up(v1::SIDE_UNSPECIFIED);
                  },
                  grpc::StatusCode::INVALID_ARGUMENT, "items[1].allowed_up[0]"},
+        // With reject_unfit only: by default such a case comes back unplaced
+        // (AnOversizeCaseIsUnplacedWithItsReasonAndTheRestPlanned).
         BadOrder{"BoxLargerThanPallet",
-                 [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_length_mm(5000); },
+                 [](v1::PlanPalletRequest* r) {
+                   r->mutable_items(1)->set_length_mm(5000);
+                   r->set_reject_unfit(true);
+                 },
                  grpc::StatusCode::INVALID_ARGUMENT, "items[1]: case 5000 x"},
         BadOrder{"DuplicateSku",
                  [](v1::PlanPalletRequest* r) { r->mutable_items(1)->set_sku("3"); },
@@ -379,6 +384,37 @@ INSTANTIATE_TEST_SUITE_P(
                  },
                  grpc::StatusCode::INVALID_ARGUMENT, "options.robot_model"}),
     [](const ::testing::TestParamInfo<BadOrder>& info) { return info.param.name; });
+
+// Without reject_unfit, the case larger than the pallet of
+// BoxLargerThanPallet is reported unplaced with its reason and every other
+// case is planned.
+TEST_F(PalletdTest, AnOversizeCaseIsUnplacedWithItsReasonAndTheRestPlanned) {
+  v1::PlanPalletRequest request = SmallOrder();
+  request.mutable_items(1)->set_length_mm(5000);
+  const std::string sku = request.items(1).sku();
+  const int oversize = request.items(1).quantity();
+  int ordered = 0;
+  for (const v1::Item& it : request.items()) ordered += it.quantity();
+  v1::PlanPalletResponse response;
+  const grpc::Status status = Plan(request, &response);
+  ASSERT_TRUE(status.ok()) << status.error_message();
+  const v1::Plan& plan = response.plan();
+  EXPECT_EQ(plan.metrics().boxes_ordered(), ordered);
+  int unplaced = 0;
+  bool reported = false;
+  for (const v1::Unplaced& u : plan.unplaced()) {
+    unplaced += u.quantity();
+    if (u.sku() != sku) continue;
+    reported = true;
+    EXPECT_EQ(u.quantity(), oversize);
+    EXPECT_THAT(u.reason(), HasSubstr("5000 x"));
+    EXPECT_THAT(u.reason(), HasSubstr("does not fit on the pallet"));
+  }
+  EXPECT_TRUE(reported) << "sku " << sku << " not in unplaced";
+  EXPECT_GT(plan.metrics().boxes_stacked(), 0);
+  EXPECT_EQ(plan.metrics().boxes_stacked() + unplaced, ordered);
+  for (const v1::Placement& p : plan.placements()) EXPECT_NE(p.sku(), sku);
+}
 
 // ---- Deadlines, cancellation, admission.
 
