@@ -7,11 +7,13 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <set>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/synchronization/notification.h"
 #include "gmock/gmock.h"
 #include "grpcpp/grpcpp.h"
@@ -23,6 +25,7 @@
 #include "server/job_work.h"
 #include "jobs/sqlite_job_store.h"
 #include "tests/server/jobs/small_order.h"
+#include "tests/server/whole_order.h"
 #include "tests/jobs/test_util.h"
 
 namespace palletplan::jobs {
@@ -395,6 +398,85 @@ TEST(JobWorkTest, PalletJobReportsTheTransportTest) {
       directions.push_back(p.transport_direction);
   }
   EXPECT_EQ(directions, (std::vector<std::string>{"+x", "-x", "+y", "-y"}));
+}
+
+// A whole order as a job: checked at submit as PlanOrder checks it (the
+// field under job.order.), kind ORDER, its result every pallet verified.
+TEST_F(JobServiceTest, OrderJobReturnsEveryPalletVerified) {
+  StartService(nullptr, /*hold_planning=*/true);
+  v1::SubmitJobRequest submit;
+  *submit.mutable_job()->mutable_order() = ::palletplan::testing::ThreePalletOrder();
+  submit.mutable_job()->mutable_order()->set_max_pallets(-1);
+  v1::SubmitJobResponse a;
+  const grpc::Status refused = DoSubmit(submit, &a);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(refused.error_message(), HasSubstr("job.order.max_pallets: must be >= 0"));
+
+  submit.mutable_job()->mutable_order()->set_max_pallets(0);
+  ASSERT_TRUE(DoSubmit(submit, &a).ok());
+  EXPECT_EQ(a.job().kind(), v1::JOB_KIND_ORDER);
+  EXPECT_EQ(a.job().order_id(), "three");
+  auto events = Watch(a.job().job_id(), nullptr, [&](const v1::JobEvent& e) {
+    if (e.progress().phase() == "PLANNING" && !planning_seen_.HasBeenNotified()) {
+      planning_seen_.Notify();
+    }
+  });
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().state(), v1::JOB_SUCCEEDED) << events.back().error().message();
+  bool planning_pallet_one = false;
+  for (const auto& e : events) {
+    if (e.progress().phase() == "PLANNING" && e.progress().pallet() == 1) {
+      planning_pallet_one = true;
+      EXPECT_EQ(e.progress().boxes_total(), 32);
+      EXPECT_EQ(e.progress().pallets_lower_bound(), 3);
+    }
+  }
+  EXPECT_TRUE(planning_pallet_one);
+  EXPECT_EQ(events.back().progress().pallets_done(), 3);
+  const v1::Job job = Get(a.job().job_id(), true);
+  ASSERT_TRUE(job.result().has_order());
+  const v1::PlanOrderResponse& order = job.result().order();
+  ASSERT_EQ(order.pallets_size(), 3);
+  for (const v1::Plan& p : order.pallets()) EXPECT_EQ(p.verification().verdict(), v1::STABLE);
+  EXPECT_EQ(order.verdict(), v1::STABLE);
+  EXPECT_EQ(order.metrics().cases_placed(), 32);
+  EXPECT_EQ(job.progress().pallets_total(), 3);  // and GetJob says so
+}
+
+// The real work function, called directly (no throttle, no watcher between
+// it and the sink): a whole order's progress passes through its pallets,
+// planning them one after the other, then verifying each.
+TEST(JobWorkTest, OrderJobProgressPassesThroughItsPallets) {
+  JobWorkEnv env;
+  env.pipeline_defaults.replay.transport_test = false;
+  const WorkFn work = MakeJobWork(env);
+  Job job;
+  job.kind = JobKind::kOrder;
+  v1::JobRequest request;
+  *request.mutable_order() = ::palletplan::testing::ThreePalletOrder();
+  job.request = request.SerializeAsString();
+  absl::Mutex mu;
+  std::vector<JobProgress> seen;
+  auto result = work(job, StopToken{}, [&](const JobProgress& p) {
+    absl::MutexLock lock(&mu);
+    seen.push_back(p);
+  });
+  ASSERT_TRUE(result.ok()) << result.status();
+  v1::JobResult out;
+  ASSERT_TRUE(out.ParseFromString(*result));
+  ASSERT_EQ(out.order().pallets_size(), 3);
+  std::vector<int> planning;
+  std::set<int> verifying;
+  for (const JobProgress& p : seen) {
+    if (p.phase == "PLANNING" && (planning.empty() || planning.back() != p.pallet))
+      planning.push_back(p.pallet);
+    if (p.phase == "VERIFYING" && p.replay_total > 0) verifying.insert(p.pallet);
+  }
+  EXPECT_EQ(planning, (std::vector<int>{1, 2, 3}));
+  EXPECT_EQ(verifying, (std::set<int>{1, 2, 3}));
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.back().pallets_done, 3);
+  EXPECT_EQ(seen.back().boxes_placed, 32);
 }
 
 }  // namespace
