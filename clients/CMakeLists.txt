@@ -35,7 +35,7 @@ palletplan_library(palletplan_palletctl_lib DIR clients/palletctl
     ${PALLETCTL_HEALTH_OUT}/health.pb.cc
     ${PALLETCTL_HEALTH_OUT}/health.grpc.pb.cc
   PUBLIC palletplan::proto palletplan::api gRPC::grpc++ protobuf::libprotobuf
-    CLI11::CLI11 nlohmann_json::nlohmann_json absl::status)
+    CLI11::CLI11 nlohmann_json::nlohmann_json absl::status absl::strings absl::str_format)
 # The generated grpc/health/v1 stubs.
 target_include_directories(palletplan_palletctl_lib PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 

@@ -9,7 +9,7 @@ namespace palletplan::palletctl {
 
 const char kExitCodeHelp[] =
     "Exit codes:\n"
-    "  0  stable plan / plan verified STABLE / server SERVING\n"
+    "  0  stable plan (every pallet) / plan verified STABLE / server SERVING\n"
     "  1  other error (server INTERNAL, cannot write a file, job NOT_FOUND, a job\n"
     "     FAILED or CANCELLED, ...)\n"
     "  2  bad command line\n"
@@ -17,7 +17,8 @@ const char kExitCodeHelp[] =
     "     answered INVALID_ARGUMENT (the message names the field)\n"
     "  4  a plan came back but is not stable: verdict UNSTABLE, or not verified\n"
     "     although verification was asked for, or (verify) it breaks the order's\n"
-    "     limits (the plan file is still written); sequence: not robot-packable\n"
+    "     limits (the plan file is still written); a whole order: its worst pallet;\n"
+    "     sequence: not robot-packable\n"
     "  5  server unreachable (UNAVAILABLE), deadline exceeded, or NOT_SERVING\n"
     "  6  server busy or over a limit (RESOURCE_EXHAUSTED): retry later or split\n";
 

@@ -26,7 +26,8 @@ enum ExitCode : int {
   kUsage = 2,        // bad command line
   kInvalidInput = 3, // input file unreadable or invalid, or server INVALID_ARGUMENT
   kNotStable = 4,    // a plan came back but is UNSTABLE, or was not verified
-                     // although verification was asked for
+                     // although verification was asked for (a whole order:
+                     // its worst pallet)
   kUnreachable = 5,  // server unreachable (UNAVAILABLE), deadline exceeded,
                      // or health NOT_SERVING
   kBusy = 6,         // server RESOURCE_EXHAUSTED: busy or over a limit

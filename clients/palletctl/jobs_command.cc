@@ -2,9 +2,10 @@
 //
 //   palletctl submit ORDER.json [--wait] [-o PLAN.json] [--key K] [planner flags]
 //       prints the job id alone on its first line; with --wait then follows
-//       the job (a progress bar on a terminal, plain lines otherwise) and, on
-//       success, writes the plan to -o. A truss job file (docs/FORMATS.md: "bins"
-//       and "parts") is submitted as a truss job.
+//       the job (a progress bar on a terminal, plain lines otherwise, with
+//       the pallet a whole order is at) and, on success, writes the plan to
+//       -o. An order is a whole-order job (--one-pallet: a pallet job); a
+//       truss job file (docs/FORMATS.md: "bins" and "parts") a truss job.
 //   palletctl status JOB_ID          prints the state name (QUEUED, RUNNING,
 //                                    SUCCEEDED, FAILED, CANCELLED)
 //   palletctl watch JOB_ID           follows the job until it ends
@@ -34,6 +35,7 @@
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
+#include "api/convert.h"
 #include "api/plan_files.h"
 
 namespace palletplan::palletctl {
@@ -62,10 +64,19 @@ nlohmann::json JobJson(const google::protobuf::Message& m) {
 }
 
 // "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234", later
-// "VERIFYING ... replayed 40/40 transport -x 0.25 g"
+// "VERIFYING ... replayed 40/40 transport -x 0.25 g"; a whole order's
+// "PLANNING pallet 2 (1 done, lower bound 3) ..." and "VERIFYING pallet 2 of
+// 3 (1 done) ...".
 std::string ProgressText(const v1::JobProgress& p) {
   std::ostringstream out;
   out << (p.phase().empty() ? "-" : p.phase());
+  if (p.pallet() > 0) {
+    out << " pallet " << p.pallet();
+    if (p.pallets_total() > 0) out << " of " << p.pallets_total();
+    out << " (" << p.pallets_done() << " done";
+    if (p.pallets_total() == 0) out << ", lower bound " << p.pallets_lower_bound();
+    out << ")";
+  }
   if (p.k() > 0) out << " k=" << p.k();
   if (p.runs_total() > 0) out << " runs " << p.runs_done() << "/" << p.runs_total();
   if (p.boxes_total() > 0) out << " boxes " << p.boxes_placed() << "/" << p.boxes_total();
@@ -82,6 +93,11 @@ std::string ProgressText(const v1::JobProgress& p) {
 double Fraction(const v1::JobEvent& e) {
   if (e.state() == v1::JOB_SUCCEEDED) return 1;
   const v1::JobProgress& p = e.progress();
+  if (p.pallet() > 0 && p.boxes_total() > 0) {
+    // A whole order: cases planned, then pallets verified.
+    if (p.pallets_total() == 0) return 0.6 * p.boxes_placed() / p.boxes_total();
+    return std::min(0.99, 0.6 + 0.4 * p.pallets_done() / p.pallets_total());
+  }
   if (p.runs_total() <= 0) return 0;
   // The sweep is most of the time; the last run's boxes move the bar within it.
   double f = static_cast<double>(p.runs_done()) / p.runs_total();
@@ -152,7 +168,12 @@ int ExitForFinal(const v1::JobEvent& e) {
 ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
   std::string reason;
   ExitCode code = kOk;
-  if (job.result().has_pallet()) {
+  if (job.result().has_order()) {
+    const v1::PlanOrderResponse& order = job.result().order();
+    *verdict = v1::Verdict_Name(order.verdict());
+    reason = order.reason();
+    code = ExitCodeForOrder(order);
+  } else if (job.result().has_pallet()) {
     const v1::Plan& plan = job.result().pallet().plan();
     *verdict = v1::Verdict_Name(plan.verification().verdict());
     reason = plan.verification().reason();
@@ -191,11 +212,13 @@ void PrintFinal(const v1::JobEvent& e) {
   }
 }
 
-// Writes the job's result: a pallet plan as a Plan file, a truss plan as its
-// JSON; `path` empty = stdout.
+// Writes the job's result: a whole order's as a PlanOrderResponse file, a
+// pallet plan as a Plan file, a truss plan as its JSON; `path` empty = stdout.
 int WriteResult(const GlobalOptions& global, const v1::Job& job, const std::string& path) {
-  if (job.result().has_pallet()) {
-    const v1::Plan& plan = job.result().pallet().plan();
+  if (job.result().has_order() || job.result().has_pallet()) {
+    const google::protobuf::Message& plan =
+        job.result().has_order() ? static_cast<const google::protobuf::Message&>(job.result().order())
+                                 : job.result().pallet().plan();
     if (path.empty()) {
       std::cout << ToJson(plan) << "\n";
       return kOk;
@@ -263,13 +286,14 @@ struct SubmitArgs : FileArgs {
   std::string key;
   std::string client;
   PlanFlags flags;
+  OrderFlags order;
 };
 
 constexpr FileCommandText kSubmitText = {
     "submit",
-    "Submit a pallet order (or truss job) as a durable job; prints the job id alone on the first "
-    "line.",
-    "ORDER", "order file (PlanPalletRequest JSON) or truss job file",
+    "Submit a whole order (--one-pallet: one pallet; or a truss job) as a durable job; prints "
+    "the job id alone on the first line.",
+    "ORDER", "order file (PlanOrderRequest JSON) or truss job file",
     "with --wait: write the plan here"};
 
 absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
@@ -285,10 +309,15 @@ absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
     job.mutable_truss()->set_job_json(text.str());
     return job;
   }
-  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.input);
+  absl::StatusOr<v1::PlanOrderRequest> order = ReadOrderRequestFile(args.input);
   if (!order.ok()) return order.status();
   args.flags.ApplyTo(order->mutable_options());
-  *job.mutable_pallet() = *std::move(order);
+  args.order.ApplyTo(&*order);
+  if (args.order.one_pallet()) {
+    *job.mutable_pallet() = PalletRequestOf(*order);
+  } else {
+    *job.mutable_order() = *std::move(order);
+  }
   return job;
 }
 
@@ -470,7 +499,7 @@ int RunList(const GlobalOptions& global, const ListArgs& args) {
   for (const v1::Job& j : jobs) {
     std::cout << std::left << std::setw(18) << j.job_id() << std::setw(11)
               << StateName(j.state()) << std::setw(8)
-              << (j.kind() == v1::JOB_KIND_TRUSS ? "TRUSS" : "PALLET") << std::setw(9)
+              << v1::JobKind_Name(j.kind()).substr(sizeof("JOB_KIND_") - 1) << std::setw(9)
               << j.attempts() << std::setw(22) << FormatTime(j.created_unix_ms()) << j.client_id()
               << "\n";
   }
@@ -494,6 +523,7 @@ Command RegisterSubmitCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--key", args->key,
                   "idempotency key: resubmitting the same order with it returns the same job");
   sub->add_option("--client", args->client, "client id (default: your address)");
+  args->order.AddTo(sub);
   args->flags.AddTo(sub);
   return Bind(sub, global, args, RunSubmit);
 }

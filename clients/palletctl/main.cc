@@ -1,6 +1,7 @@
 // palletctl: the operator's command line for palletd.
 //
-//   palletctl plan ORDER.json -o PLAN.json     plan a pallet (exit 0 = stable)
+//   palletctl plan ORDER.json -o PLAN.json     plan a whole order (exit 0 = every pallet
+//                                              stable; --one-pallet: one pallet)
 //   palletctl verify PLAN.json --order ORDER.json
 //   palletctl health
 //   palletctl truss JOB.json -o PLAN.json       sort truss parts into bins (exit 0 = stable)
@@ -57,7 +58,7 @@ constexpr RegisterFn kCommands[] = {PALLETCTL_COMMANDS(PALLETCTL_ENTRY)};
 
 int Main(int argc, char** argv) {
   CLI::App app{
-      "palletctl: plan pallets and verify plans with a palletd server.\n"
+      "palletctl: plan whole orders on pallets and verify plans with a palletd server.\n"
       "Files are the canonical protobuf JSON of the palletplan.v1 messages "
       "(see docs/FORMATS.md and proto/palletplan/v1/*.proto)."};
   app.footer(kExitCodeHelp);

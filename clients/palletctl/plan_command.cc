@@ -1,17 +1,21 @@
-// palletctl plan ORDER.json [-o PLAN.json] [planner flags]: sends the order
-// (a PlanPalletRequest file; flags override its options) to PlanPallet,
-// writes the returned plan (a palletplan.v1.Plan file) and prints a summary.
-// Exit: 0 stable plan (or verification switched off), 3 invalid order,
-// 4 plan not stable, 5 unreachable / deadline, 6 busy, 1 other.
-#include <chrono>
+// palletctl plan ORDER.json [-o PLAN.json] [planner flags]: sends the whole
+// order (a PlanOrderRequest file; flags override its options) to PlanOrder,
+// writes the returned pallets (a palletplan.v1.PlanOrderResponse file) and
+// prints one line per pallet and the order's totals. With --one-pallet it
+// sends the order to PlanPallet instead and writes a palletplan.v1.Plan file.
+// Exit: 0 stable plan (every pallet STABLE, or verification switched off),
+// 3 invalid order, 4 a pallet not stable, 5 unreachable / deadline, 6 busy,
+// 1 other.
+#include <functional>
 #include <iostream>
 #include <memory>
 
+#include "api/convert.h"
+#include "api/plan_files.h"
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
-#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
@@ -20,47 +24,66 @@ constexpr double kDefaultDeadlineS = 600;
 
 struct PlanArgs : FileArgs {
   PlanFlags flags;
+  OrderFlags order;
 };
 
 constexpr FileCommandText kText = {
     "plan",
-    "Plan a pallet: send ORDER.json (a PlanPalletRequest: order_id, pallet, items, options) to "
-    "PlanPallet, write the plan to -o, print a summary. Exit 0 when the plan is STABLE.",
+    "Plan a whole order: send ORDER.json (order_id, pallet, items, options, max_pallets) to "
+    "PlanOrder, write every pallet to -o, print one line per pallet and the totals. Exit 0 "
+    "when every pallet is STABLE. --one-pallet plans a single pallet (PlanPallet).",
     "order", "order file (JSON)",
-    "plan file to write (a palletplan.v1.Plan in JSON); none = not written"};
+    "plan file to write (a palletplan.v1.PlanOrderResponse in JSON; with --one-pallet a "
+    "palletplan.v1.Plan); none = not written"};
 
+// Writes `plan` to -o, prints `summary` (--json: `json` with the file and
+// the exit code) and returns `code`.
+int Finish(const GlobalOptions& global, const PlanArgs& args,
+           const google::protobuf::Message& plan, ExitCode code, nlohmann::json json,
+           const std::function<void()>& summary) {
+  if (const int rc = WriteOutputFile(global, args.output, plan); rc != kOk) return rc;
+  if (global.json) {
+    json["plan_file"] = args.output;
+    json["exit_code"] = static_cast<int>(code);
+    PrintJson(json);
+  } else {
+    summary();
+    if (!args.output.empty()) std::cout << "plan file:      " << args.output << "\n";
+  }
+  return code;
+}
 
 int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
-  absl::StatusOr<v1::PlanPalletRequest> request = ReadPlanRequestFile(args.input);
+  absl::StatusOr<v1::PlanOrderRequest> request = ReadOrderRequestFile(args.input);
   if (!request.ok()) {
     return ReportLocalError(global, "cannot read order", request.status(), kInvalidInput);
   }
   args.flags.ApplyTo(request->mutable_options());
-
-  const auto called = CallPalletd(global, "PlanPallet", kDefaultDeadlineS,
-                                  &v1::PalletService::Stub::PlanPallet, *request);
-  if (called.rc != kOk) return called.rc;
-  const v1::PlanPalletResponse& response = called.response;
-  const double call_s = called.seconds;
-
-  if (const int rc = WriteOutputFile(global, args.output, response.plan()); rc != kOk) return rc;
-  const ExitCode code = ExitCodeForPlan(response.plan());
-  if (global.json) {
-    nlohmann::json out = PlanSummaryJson(response.plan(), call_s);
-    out["plan_file"] = args.output;
-    out["exit_code"] = static_cast<int>(code);
-    PrintJson(out);
-  } else {
-    PrintPlanSummary(std::cout, response.plan(), call_s);
-    if (!args.output.empty()) std::cout << "plan file:      " << args.output << "\n";
+  args.order.ApplyTo(&*request);
+  if (args.order.one_pallet()) {
+    const auto called = CallPalletd(global, "PlanPallet", kDefaultDeadlineS,
+                                    &v1::PalletService::Stub::PlanPallet,
+                                    PalletRequestOf(*request));
+    if (called.rc != kOk) return called.rc;
+    const v1::Plan& plan = called.response.plan();
+    return Finish(global, args, plan, ExitCodeForPlan(plan),
+                  PlanSummaryJson(plan, called.seconds),
+                  [&] { PrintPlanSummary(std::cout, plan, called.seconds); });
   }
-  return code;
+  const auto called = CallPalletd(global, "PlanOrder", kDefaultDeadlineS,
+                                  &v1::PalletService::Stub::PlanOrder, *request);
+  if (called.rc != kOk) return called.rc;
+  const v1::PlanOrderResponse& order = called.response;
+  return Finish(global, args, order, ExitCodeForOrder(order),
+                OrderSummaryJson(order, called.seconds),
+                [&] { PrintOrderSummary(std::cout, order, called.seconds); });
 }
 
 }  // namespace
 
 Command RegisterPlanCommand(CLI::App& root, const GlobalOptions& global) {
   auto [sub, args] = FileCommand<PlanArgs>(root, kText);
+  args->order.AddTo(sub);
   args->flags.AddTo(sub);
   return Bind(sub, global, args, RunPlan);
 }

@@ -6,7 +6,7 @@
 // `options`; a flag not given leaves it alone. No range checks here: palletd
 // validates and names the field.
 //
-// Used by `palletctl plan`; `submit` (jobs) can reuse it as is.
+// Used by `palletctl plan` and `submit`, with OrderFlags.
 #pragma once
 
 #include "CLI/CLI.hpp"
@@ -35,6 +35,25 @@ class PlanFlags {
   OptionFlags<BeamSearchParams> beam_;
   OptionFlags<PipelineOptions> pipeline_;
   OptionFlags<physics::ReplayParams> replay_;
+};
+
+// The request fields of a whole order beside its options, and the
+// single-pallet mode: `--one-pallet` (PlanPallet / a pallet job: today's
+// single-pallet plan and file), `--max-pallets N` (PlanOrderRequest
+// .max_pallets; not with --one-pallet), `--reject-unfit` (reject_unfit: a
+// case that fits no pallet is INVALID_ARGUMENT). Given flags override the
+// order file's fields.
+class OrderFlags {
+ public:
+  // REQUIRES: called once per OrderFlags.
+  void AddTo(CLI::App* app);
+  void ApplyTo(palletplan::v1::PlanOrderRequest* request) const;
+  bool one_pallet() const { return one_pallet_; }
+
+ private:
+  bool one_pallet_ = false;
+  int max_pallets_ = -1;  // -1 = not given
+  bool reject_unfit_ = false;
 };
 
 }  // namespace palletplan::palletctl

@@ -97,6 +97,60 @@ ExitCode ExitCodeForVerification(const v1::Verification& verification) {
   return verification.verdict() == v1::STABLE ? kOk : kNotStable;
 }
 
+ExitCode ExitCodeForOrder(const v1::PlanOrderResponse& order) {
+  if (order.pallets_size() == 0) return order.metrics().cases_ordered() > 0 ? kNotStable : kOk;
+  ExitCode worst = kOk;
+  for (const v1::Plan& p : order.pallets()) worst = std::max(worst, ExitCodeForPlan(p));
+  return worst;
+}
+
+std::string VerificationBrief(const v1::Verification& v) {
+  std::string out = v1::Verdict_Name(v.verdict());
+  if (!v.reason().empty()) out += " (" + v.reason() + ")";
+  if (v.transport_size() > 0) {
+    out += ", held";
+    for (const v1::TransportResult& t : v.transport())
+      out += " " + t.direction() + " " + Fmt("%.2f", t.held_g());
+    out += " g";
+    if (v.verdict() != v1::NOT_RUN && v.stopped() != v1::STOP_NONE) out += " (cut short)";
+  }
+  return out;
+}
+
+void PrintOrderSummary(std::ostream& out, const v1::PlanOrderResponse& order, double call_s) {
+  const v1::OrderMetrics& m = order.metrics();
+  out << "order:          " << (order.order_id().empty() ? "(no id)" : order.order_id()) << "\n";
+  for (int k = 0; k < order.pallets_size(); ++k) {
+    const v1::Plan& p = order.pallets(k);
+    const std::string label = "pallet " + std::to_string(k + 1) + ":";
+    out << label << std::string(label.size() < 16 ? 16 - label.size() : 1, ' ') << p.placements_size() << " cases, utilisation "
+        << Fmt("%.1f", 100.0 * p.metrics().utilisation()) << " %, "
+        << VerificationBrief(p.verification());
+    if (p.verification().attempts() > 1)
+      out << ", re-planned (" << p.verification().attempts() << " plans)";
+    if (!p.robot_packable()) out << ", NOT robot-packable";
+    out << "\n";
+  }
+  out << "pallets:        " << m.pallets() << " (lower bound " << m.lower_bound() << ")\n";
+  out << "cases placed:   " << m.cases_placed() << " of " << m.cases_ordered() << " ordered\n";
+  for (const v1::Unplaced& u : order.unplaced()) {
+    out << "  not placed:   " << u.quantity() << " x " << u.sku() << ": " << u.reason() << "\n";
+  }
+  out << "utilisation:    " << Fmt("%.1f", 100.0 * m.utilisation()) << " % overall\n";
+  if (m.stopped() != v1::STOP_NONE) {
+    out << "stopped early:  " << StopName(m.stopped()) << " (the pallets planned so far)\n";
+  }
+  out << "verdict:        " << v1::Verdict_Name(order.verdict());
+  if (order.verdict() == v1::STABLE) {
+    out << " (every pallet: " << m.stable_pallets() << " of " << m.pallets() << ")";
+  } else if (!order.reason().empty()) {
+    out << " (" << order.reason() << ")";
+  }
+  out << "\n";
+  out << "runtime:        planning " << Fmt("%.2f", m.planning_s()) << " s, verification "
+      << Fmt("%.2f", m.verification_s()) << " s, call " << Fmt("%.2f", call_s) << " s\n";
+}
+
 void PrintPlanSummary(std::ostream& out, const v1::Plan& plan, double call_s) {
   const v1::Metrics& m = plan.metrics();
   out << "order:          " << (plan.order_id().empty() ? "(no id)" : plan.order_id()) << "\n";
@@ -164,6 +218,35 @@ nlohmann::json VerificationSummaryJson(const v1::Verification& v, double call_s)
   out["verification"].erase("boxes");  // per-box list: see the plan file
   out["verification"]["largest_displacement_mm"] = max_disp;
   out["verification"]["largest_rotation_deg"] = max_rot;
+  return out;
+}
+
+nlohmann::json OrderSummaryJson(const v1::PlanOrderResponse& order, double call_s) {
+  nlohmann::json out = {{"order_id", order.order_id()},
+                        {"metrics", ProtoToJson(order.metrics())},
+                        {"verdict", v1::Verdict_Name(order.verdict())},
+                        {"reason", order.reason()},
+                        {"call_s", call_s}};
+  nlohmann::json unplaced = nlohmann::json::array();
+  for (const v1::Unplaced& u : order.unplaced()) unplaced.push_back(ProtoToJson(u));
+  out["unplaced"] = unplaced;
+  nlohmann::json pallets = nlohmann::json::array();
+  for (int k = 0; k < order.pallets_size(); ++k) {
+    const v1::Plan& p = order.pallets(k);
+    nlohmann::json transport = nlohmann::json::array();
+    for (const v1::TransportResult& t : p.verification().transport()) {
+      transport.push_back(ProtoToJson(t));
+    }
+    pallets.push_back({{"pallet", k + 1},
+                       {"cases", p.placements_size()},
+                       {"utilisation", p.metrics().utilisation()},
+                       {"verdict", v1::Verdict_Name(p.verification().verdict())},
+                       {"reason", p.verification().reason()},
+                       {"transport", transport},
+                       {"attempts", p.verification().attempts()},
+                       {"robot_packable", p.robot_packable()}});
+  }
+  out["pallets"] = pallets;
   return out;
 }
 

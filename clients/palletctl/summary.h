@@ -1,6 +1,7 @@
 // Human summaries and machine (JSON) summaries of plans and verification
-// reports, shared by the subcommands that print a plan (`plan`, and `result`
-// of the jobs).
+// reports, shared by the subcommands that print a plan (`plan`, `verify`,
+// and the jobs'). A whole order's plan (PlanOrderResponse) has one line per
+// pallet and the order's totals.
 #pragma once
 
 #include <ostream>
@@ -18,6 +19,9 @@ namespace palletplan::palletctl {
 // otherwise.
 ExitCode ExitCodeForPlan(const palletplan::v1::Plan& plan);
 ExitCode ExitCodeForVerification(const palletplan::v1::Verification& verification);
+// A whole order's: the worst of its pallets' ExitCodeForPlan; kNotStable when
+// it has no pallet although cases were ordered.
+ExitCode ExitCodeForOrder(const palletplan::v1::PlanOrderResponse& order);
 
 // A few lines: boxes stacked / ordered (and what was not placed), density,
 // avg support, face contacts, verdict, first box that moved, transport
@@ -26,11 +30,26 @@ void PrintPlanSummary(std::ostream& out, const palletplan::v1::Plan& plan, doubl
 void PrintVerificationSummary(std::ostream& out, const palletplan::v1::Verification& v,
                               const palletplan::v1::Plan& plan, double call_s);
 
+// A whole order: "order:", one "pallet K:" line per pallet (cases,
+// utilisation, verdict and its reason, transport held g per direction,
+// re-planned, not robot-packable), then the totals: pallets and the lower
+// bound, cases placed of ordered and each unplaced sku with its reason,
+// overall utilisation, the verdict, runtimes.
+void PrintOrderSummary(std::ostream& out, const palletplan::v1::PlanOrderResponse& order,
+                       double call_s);
+// "STABLE, held +x 0.50 -x 0.50 +y 0.45 -y 0.50 g" / "UNSTABLE (reason)":
+// a verification in one phrase, for the per-pallet lines.
+std::string VerificationBrief(const palletplan::v1::Verification& v);
+
 // The same as JSON: {"order_id", "metrics": {...}, "unplaced": [...],
 // "verification": {... without the per-box list ...}, "call_s"} (message
 // parts in canonical protobuf JSON, snake_case, defaults included).
 nlohmann::json PlanSummaryJson(const palletplan::v1::Plan& plan, double call_s);
 nlohmann::json VerificationSummaryJson(const palletplan::v1::Verification& v, double call_s);
+// {"order_id", "metrics": OrderMetrics, "unplaced": [...], "verdict",
+// "reason", "pallets": [{"pallet", "cases", "utilisation", "verdict",
+// "reason", "transport": [...], "attempts", "robot_packable"}], "call_s"}.
+nlohmann::json OrderSummaryJson(const palletplan::v1::PlanOrderResponse& order, double call_s);
 
 // Canonical protobuf JSON of `message` (snake_case, defaults included) as a
 // json value.

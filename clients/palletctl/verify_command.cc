@@ -1,18 +1,23 @@
 // palletctl verify PLAN.json --order ORDER.json [replay flags]: sends a plan
 // from any planner (only pallet and placements are needed) with its order to
 // VerifyPlan and prints the physics report and the order's rules the plan
-// breaks (VerifyPlanResponse.violations).
-// Exit: 0 STABLE and no violation, 3 invalid plan or order, 4 UNSTABLE / not
-// run / a violation, 5 unreachable / deadline, 6 busy, 1 other.
-#include <chrono>
+// breaks (VerifyPlanResponse.violations). A whole order's plan file (a
+// PlanOrderResponse, what `palletctl plan` writes) has every pallet verified,
+// one line each, and the cases on all pallets counted against the order.
+// Exit: 0 STABLE and no violation (every pallet), 3 invalid plan or order,
+// 4 UNSTABLE / not run / a violation, 5 unreachable / deadline, 6 busy, 1 other.
+#include <algorithm>
 #include <iostream>
+#include <map>
 #include <memory>
 
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "api/plan_files.h"
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
-#include "api/plan_files.h"
 
 namespace palletplan::palletctl {
 namespace {
@@ -26,31 +31,33 @@ struct VerifyArgs : FileArgs {
 
 constexpr FileCommandText kText = {
     "verify",
-    "Replay PLAN.json (from any planner; pallet and placements are enough) against its order "
-    "in palletd's physics and print the verdict. Exit 0 when STABLE.",
+    "Replay PLAN.json (from any planner; pallet and placements are enough; or a whole order's "
+    "plan file, every pallet) against its order in palletd's physics and print the verdict. "
+    "Exit 0 when STABLE.",
     "plan", "plan file (JSON)", "write the plan with this verification to this file"};
 
+// The largest displacement of any box, mm.
+double LargestMotion(const v1::Verification& v) {
+  double most = 0;
+  for (const v1::BoxMotion& b : v.boxes()) most = std::max(most, b.displacement_mm());
+  return most;
+}
 
-int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
-  v1::VerifyPlanRequest request;
-  if (const int read = ReadAnyPlanFile(global, args.input, request.mutable_plan()); read != kOk) {
-    return read;
-  }
-  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);
-  if (!order.ok()) {
-    return ReportLocalError(global, "cannot read order", order.status(), kInvalidInput);
-  }
-  // Replay options: the order file's, then the flags on top.
-  if (order->options().has_replay()) *request.mutable_replay() = order->options().replay();
-  args.flags.ApplyReplayTo(request.mutable_replay());
-  *request.mutable_order() = *std::move(order);
+// One pallet: its plan with the new verification, or the RPC's exit code.
+int VerifyOne(const GlobalOptions& global, v1::VerifyPlanRequest& request,
+              v1::VerifyPlanResponse* response, double* call_s) {
+  auto called = CallPalletd(global, "VerifyPlan", kDefaultDeadlineS,
+                            &v1::PalletService::Stub::VerifyPlan, request);
+  *response = std::move(called.response);
+  *call_s += called.seconds;
+  return called.rc;
+}
 
-  const auto called = CallPalletd(global, "VerifyPlan", kDefaultDeadlineS,
-                                  &v1::PalletService::Stub::VerifyPlan, request);
-  if (called.rc != kOk) return called.rc;
-  const v1::VerifyPlanResponse& response = called.response;
-  const double call_s = called.seconds;
-
+int VerifyPlan(const GlobalOptions& global, const VerifyArgs& args,
+               v1::VerifyPlanRequest& request) {
+  v1::VerifyPlanResponse response;
+  double call_s = 0;
+  if (const int rc = VerifyOne(global, request, &response, &call_s); rc != kOk) return rc;
   if (!args.output.empty()) {
     // The plan as given, with this report as its verification.
     v1::Plan verified = request.plan();
@@ -71,6 +78,103 @@ int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
     for (const std::string& v : response.violations()) std::cout << "violates order: " << v << "\n";
   }
   return code;
+}
+
+// Every pallet of a whole order's plan file, then the counts of all pallets.
+int VerifyOrderPlan(const GlobalOptions& global, const VerifyArgs& args,
+                    v1::PlanOrderResponse file, v1::VerifyPlanRequest& request) {
+  ExitCode code = file.pallets_size() > 0 ? kOk : kNotStable;
+  double call_s = 0;
+  int stable = 0;
+  std::map<std::string, int> on_pallets;
+  nlohmann::json pallets = nlohmann::json::array();
+  std::vector<std::string> lines, violations;
+  for (int k = 0; k < file.pallets_size(); ++k) {
+    v1::Plan* plan = file.mutable_pallets(k);
+    *request.mutable_plan() = *plan;
+    v1::VerifyPlanResponse response;
+    if (const int rc = VerifyOne(global, request, &response, &call_s); rc != kOk) return rc;
+    const v1::Verification& v = response.verification();
+    *plan->mutable_verification() = v;
+    stable += v.verdict() == v1::STABLE;
+    code = std::max(code, ExitCodeForVerification(v));
+    for (const v1::Placement& p : plan->placements()) ++on_pallets[p.sku()];
+    const std::string name = "pallet " + std::to_string(k + 1);
+    lines.push_back(absl::StrFormat("%-16s%d boxes, %s, largest motion %.2f mm", name + ":",
+                                    plan->placements_size(), VerificationBrief(v),
+                                    LargestMotion(v)));
+    for (const std::string& s : response.violations()) violations.push_back(name + ": " + s);
+    nlohmann::json j = VerificationSummaryJson(v, 0);
+    j["pallet"] = k + 1;
+    j["violations"] = nlohmann::json(
+        std::vector<std::string>(response.violations().begin(), response.violations().end()));
+    pallets.push_back(j);
+  }
+  // What no single pallet shows: a case on two pallets.
+  for (const v1::Item& item : request.order().items()) {
+    if (on_pallets[item.sku()] > item.quantity()) {
+      violations.push_back("sku " + item.sku() + ": " + std::to_string(on_pallets[item.sku()]) +
+                           " cases on the pallets, " + std::to_string(item.quantity()) +
+                           " ordered");
+    }
+  }
+  if (!violations.empty()) code = kNotStable;
+  // The file's order verdict follows its pallets' (PlanOrderResponse.verdict).
+  int first_bad = -1, first_unstable = -1;
+  for (int k = 0; k < file.pallets_size(); ++k) {
+    const v1::Verdict v = file.pallets(k).verification().verdict();
+    if (v != v1::STABLE && first_bad < 0) first_bad = k;
+    if (v == v1::UNSTABLE && first_unstable < 0) first_unstable = k;
+  }
+  file.mutable_metrics()->set_stable_pallets(stable);
+  file.set_verdict(file.pallets_size() > 0 && first_bad < 0 ? v1::STABLE
+                   : first_unstable >= 0                   ? v1::UNSTABLE
+                                                           : v1::NOT_RUN);
+  file.clear_reason();
+  if (const int k = first_unstable >= 0 ? first_unstable : first_bad; k >= 0) {
+    const v1::Verification& v = file.pallets(k).verification();
+    file.set_reason(absl::StrCat("pallet ", k + 1, ": ", v1::Verdict_Name(v.verdict()),
+                                 v.reason().empty() ? "" : ": ", v.reason()));
+  }
+  if (const int rc = WriteOutputFile(global, args.output, file); rc != kOk) return rc;
+  if (global.json) {
+    PrintJson({{"pallets", pallets},
+               {"stable_pallets", stable},
+               {"violations", violations},
+               {"plan_file", args.input},
+               {"call_s", call_s},
+               {"exit_code", static_cast<int>(code)}});
+  } else {
+    std::cout << "plan:           " << (file.order_id().empty() ? "(no id)" : file.order_id())
+              << ", " << file.pallets_size() << " pallets\n";
+    for (const std::string& line : lines) std::cout << line << "\n";
+    std::cout << "verdict:        " << stable << " of " << file.pallets_size()
+              << " pallets STABLE\n";
+    for (const std::string& v : violations) std::cout << "violates order: " << v << "\n";
+    std::cout << absl::StrFormat("runtime:        calls %.2f s\n", call_s);
+  }
+  return code;
+}
+
+int RunVerify(const GlobalOptions& global, const VerifyArgs& args) {
+  absl::StatusOr<AnyPlanFile> file = ReadOrderOrPlanFile(args.input);
+  if (!file.ok()) return ReportLocalError(global, "cannot read plan", file.status(), kInvalidInput);
+  if (!file->ignored.empty()) {
+    std::cerr << "palletctl: warning: fields unknown to palletplan ignored: " << file->ignored
+              << "\n";
+  }
+  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.order_path);
+  if (!order.ok()) {
+    return ReportLocalError(global, "cannot read order", order.status(), kInvalidInput);
+  }
+  v1::VerifyPlanRequest request;
+  // Replay options: the order file's, then the flags on top.
+  if (order->options().has_replay()) *request.mutable_replay() = order->options().replay();
+  args.flags.ApplyReplayTo(request.mutable_replay());
+  *request.mutable_order() = *std::move(order);
+  if (file->whole_order) return VerifyOrderPlan(global, args, std::move(file->order), request);
+  *request.mutable_plan() = std::move(file->plan);
+  return VerifyPlan(global, args, request);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // palletplan.v1.Plan and checked geometrically here, independent of the
 // planner), error messages naming the field, and the --json output.
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "palletplan/v1/pallet.pb.h"
 #include "api/plan_files.h"
 #include "tests/clients/subprocess.h"
+#include "tests/server/whole_order.h"
 
 namespace palletplan {
 namespace {
@@ -123,10 +125,11 @@ void ExpectValidPlan(const v1::Plan& plan, const v1::PlanPalletRequest& order) {
   for (int i = 0; i < static_cast<int>(seqs.size()); ++i) EXPECT_EQ(seqs[i], i + 1);
 }
 
+// --one-pallet: today's single pallet (PlanPallet) and its plan file.
 TEST_F(PalletctlTest, PlanGoodOrderExitsZeroAndWritesValidStablePlan) {
   const std::string plan_path = dir_ + "/plan.json";
   // Transport test on here (the default), so its figures are printed.
-  const RunResult r = Ctl({"plan", kOrder, "-o", plan_path, "--k-max", "6"});
+  const RunResult r = Ctl({"plan", kOrder, "--one-pallet", "-o", plan_path, "--k-max", "6"});
   ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
 
   v1::Plan plan;
@@ -149,7 +152,7 @@ TEST_F(PalletctlTest, PlanGoodOrderExitsZeroAndWritesValidStablePlan) {
 
 TEST_F(PalletctlTest, VerifyOwnPlanIsStable) {
   const std::string plan_path = dir_ + "/plan.json";
-  ASSERT_EQ(Ctl(Cat({"plan", kOrder, "-o", plan_path}, kFast)).exit_code, kOk);
+  ASSERT_EQ(Ctl(Cat({"plan", kOrder, "--one-pallet", "-o", plan_path}, kFast)).exit_code, kOk);
   const RunResult r =
       Ctl({"verify", plan_path, "--order", kOrder, "--no-transport-test"});
   EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
@@ -242,7 +245,8 @@ TEST_F(PalletctlTest, FlagsOverrideOrderOptions) {
   ASSERT_TRUE(WriteJsonFile(path, *order).ok());
 
   const std::string plan_path = dir_ + "/plan.json";
-  const RunResult r = Ctl({"plan", path, "-o", plan_path, "--k-fixed", "1", "--no-verify"});
+  const RunResult r =
+      Ctl({"plan", path, "--one-pallet", "-o", plan_path, "--k-fixed", "1", "--no-verify"});
   ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;  // NOT_RUN asked for: exit 0
   v1::Plan plan;
   ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());
@@ -252,7 +256,7 @@ TEST_F(PalletctlTest, FlagsOverrideOrderOptions) {
 
 TEST_F(PalletctlTest, JsonOutputParsesAndMatchesThePlanFile) {
   const std::string plan_path = dir_ + "/plan.json";
-  const RunResult r = Ctl(Cat({"plan", kOrder, "-o", plan_path, "--json"}, kFast));
+  const RunResult r = Ctl(Cat({"plan", kOrder, "--one-pallet", "-o", plan_path, "--json"}, kFast));
   ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
   const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
   ASSERT_FALSE(out.is_discarded()) << r.out;
@@ -288,8 +292,8 @@ TEST_F(PalletctlTest, JsonErrorOutputParses) {
 TEST_F(PalletctlTest, JobsExitNotStableWhenTheirPlanIsNotStable) {
   const std::string plan_path = dir_ + "/plan.json";
   // 0.05 mm: every settled box moves more than that, so the plan is UNSTABLE.
-  RunResult r = Ctl(Cat({"submit", kOrder, "--wait", "-o", plan_path, "--max-displacement", "0.05",
-                         "--no-replan-unstable"},
+  RunResult r = Ctl(Cat({"submit", kOrder, "--one-pallet", "--wait", "-o", plan_path,
+                         "--max-displacement", "0.05", "--no-replan-unstable"},
                         kFast));
   EXPECT_EQ(r.exit_code, kNotStable) << r.out << r.err;
   EXPECT_NE(r.out.find("verdict: UNSTABLE"), std::string::npos) << r.out;
@@ -301,11 +305,11 @@ TEST_F(PalletctlTest, JobsExitNotStableWhenTheirPlanIsNotStable) {
   EXPECT_EQ(Ctl({"result", id, "-o", dir_ + "/again.json"}).exit_code, kNotStable);
   EXPECT_EQ(Ctl({"watch", id}).exit_code, kNotStable);
 
-  r = Ctl(Cat({"submit", kOrder, "--wait"}, kFast));
+  r = Ctl(Cat({"submit", kOrder, "--one-pallet", "--wait"}, kFast));
   EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
   EXPECT_NE(r.out.find("verdict: STABLE"), std::string::npos) << r.out;
   // Verification switched off: NOT_RUN as asked, exit 0.
-  r = Ctl(Cat({"submit", kOrder, "--wait", "--no-verify", "--json"}, kFast));
+  r = Ctl(Cat({"submit", kOrder, "--one-pallet", "--wait", "--no-verify", "--json"}, kFast));
   EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
   const nlohmann::json out = nlohmann::json::parse(r.out, nullptr, false);
   ASSERT_FALSE(out.is_discarded()) << r.out;
@@ -396,6 +400,133 @@ TEST_F(PalletctlTest, ShortDeadlineExitsUnreachable) {
   const RunResult r = Ctl({"plan", kOrder, "--deadline", "0.001"});
   EXPECT_EQ(r.exit_code, kUnreachable) << r.out << r.err;
   EXPECT_NE(r.err.find("DEADLINE_EXCEEDED"), std::string::npos) << r.err;
+}
+
+// ---------------------------------------------------------------- whole orders
+
+// The order file of a tests/server/whole_order.h order, in dir_.
+std::string WriteOrder(const std::string& dir, const v1::PlanOrderRequest& order) {
+  const std::string path = dir + "/" + order.order_id() + ".json";
+  EXPECT_TRUE(WriteJsonFile(path, order).ok());
+  return path;
+}
+
+TEST_F(PalletctlTest, PlanWritesEveryPalletOfAThreePalletOrderAndALineEach) {
+  const std::string order = WriteOrder(dir_, palletplan::testing::ThreePalletOrder());
+  const std::string plan_path = dir_ + "/plan.json";
+  const RunResult r = Ctl({"plan", order, "-o", plan_path});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  v1::PlanOrderResponse plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());  // the canonical JSON of the response
+  ASSERT_EQ(plan.pallets_size(), 3);
+  for (int k = 0; k < 3; ++k) {
+    const v1::Plan& p = plan.pallets(k);
+    ASSERT_EQ(p.verification().transport_size(), 4);
+    std::string held;
+    for (const v1::TransportResult& t : p.verification().transport()) {
+      char g[16];
+      std::snprintf(g, sizeof g, "%.2f", t.held_g());
+      held += " " + t.direction() + " " + g;
+    }
+    const std::string line = "pallet " + std::to_string(k + 1) + ":       " +
+                             std::to_string(p.placements_size()) +
+                             " cases, utilisation 100.0 %, STABLE, held" + held + " g\n";
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << "\n" << r.out;
+  }
+  for (const char* line : {"order:          three\n", "pallets:        3 (lower bound 3)\n",
+                           "cases placed:   32 of 32 ordered\n",
+                           "utilisation:    100.0 % overall\n",
+                           "verdict:        STABLE (every pallet: 3 of 3)\n"}) {
+    EXPECT_NE(r.out.find(line), std::string::npos) << line << r.out;
+  }
+  EXPECT_EQ(r.out.find("not placed"), std::string::npos) << r.out;
+
+  // verify takes the whole-order file: every pallet replayed, a line each.
+  const RunResult v = Ctl({"verify", plan_path, "--order", order, "--no-transport-test"});
+  EXPECT_EQ(v.exit_code, kOk) << v.out << v.err;
+  for (int k = 0; k < 3; ++k) {
+    const std::string line = "pallet " + std::to_string(k + 1) + ":       " +
+                             std::to_string(plan.pallets(k).placements_size()) + " boxes, STABLE";
+    EXPECT_NE(v.out.find(line), std::string::npos) << line << "\n" << v.out;
+  }
+  EXPECT_NE(v.out.find("verdict:        3 of 3 pallets STABLE"), std::string::npos) << v.out;
+  // A case on two pallets breaks the order, though every pallet stands: a
+  // fourth pallet, a copy of the first, puts its cases on the pallets twice.
+  v1::PlanOrderResponse twice = plan;
+  *twice.add_pallets() = twice.pallets(0);
+  ASSERT_TRUE(WriteJsonFile(dir_ + "/twice.json", twice).ok());
+  const RunResult t = Ctl({"verify", dir_ + "/twice.json", "--order", order, "--no-transport-test"});
+  EXPECT_EQ(t.exit_code, kNotStable) << t.out << t.err;
+  EXPECT_NE(t.out.find(" cases on the pallets, 16 ordered"), std::string::npos) << t.out;
+
+  const RunResult j = Ctl({"plan", order, "--json", "--no-transport-test"});
+  ASSERT_EQ(j.exit_code, kOk) << j.out << j.err;
+  const nlohmann::json out = nlohmann::json::parse(j.out, nullptr, false);
+  ASSERT_FALSE(out.is_discarded()) << j.out;
+  EXPECT_EQ(out["pallets"].size(), 3u);
+  EXPECT_EQ(out["metrics"]["lower_bound"], 3);
+  EXPECT_EQ(out["verdict"], "STABLE");
+  EXPECT_EQ(out["exit_code"], 0);
+}
+
+TEST_F(PalletctlTest, AnOversizeCaseIsReportedAndTheRestPlanned) {
+  const std::string order = WriteOrder(dir_, palletplan::testing::OversizeOrder());
+  RunResult r = Ctl({"plan", order, "--no-transport-test"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("cases placed:   32 of 33 ordered\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  not placed:   1 x BIG: 1251 x 1035 x 1061 mm does not fit on the pallet 800 x 600 x 600 mm"),
+            std::string::npos)
+      << r.out;
+  r = Ctl({"plan", order, "--reject-unfit"});
+  EXPECT_EQ(r.exit_code, kInvalidInput) << r.out << r.err;
+  EXPECT_NE(r.err.find("items[2]"), std::string::npos) << r.err;
+  r = Ctl({"plan", order, "--max-pallets", "1", "--no-transport-test"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("pallets:        1 (lower bound 3)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("max_pallets (1) reached"), std::string::npos) << r.out;
+  EXPECT_EQ(RunCommand({PALLETCTL_PATH, "plan", order, "--one-pallet", "--max-pallets", "2"})
+                .exit_code,
+            kUsage);
+}
+
+// A plan file written by palletplan before whole orders (a single Plan) still
+// reads and verifies.
+TEST_F(PalletctlTest, VerifyReadsAPlanFileOfThePreviousVersion) {
+  const std::string data = PALLETPLAN_TEST_DATA;
+  const RunResult r = Ctl({"verify", data + "/plans/planner_palDay1R1.plan.json", "--order",
+                           data + "/orders/palDay1R1.json", "--no-transport-test"});
+  EXPECT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict:        STABLE"), std::string::npos) << r.out;
+  EXPECT_EQ(r.err.find("ignored"), std::string::npos) << r.err;
+}
+
+// A whole order as a job: progress through its pallets, the result is the
+// whole-order file, the exit code the worst pallet's.
+TEST_F(PalletctlTest, SubmitAWholeOrderShowsItsPalletsAndJudgesTheWorst) {
+  const std::string order = WriteOrder(dir_, palletplan::testing::ThreePalletOrder());
+  const std::string plan_path = dir_ + "/plan.json";
+  RunResult r = Ctl({"submit", order, "--wait", "-o", plan_path, "--no-transport-test"});
+  ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  EXPECT_NE(r.out.find(" pallet 1"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("verdict: STABLE"), std::string::npos) << r.out;
+  v1::PlanOrderResponse plan;
+  ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());
+  EXPECT_EQ(plan.pallets_size(), 3);
+  const std::string id = r.out.substr(0, r.out.find('\n'));
+  EXPECT_EQ(Ctl({"result", id, "-o", dir_ + "/again.json"}).exit_code, kOk);
+  const RunResult list = Ctl({"list"});
+  const size_t at = list.out.find(id);
+  ASSERT_NE(at, std::string::npos) << list.out;
+  EXPECT_NE(list.out.substr(at, list.out.find('\n', at) - at).find("SUCCEEDED  ORDER"),
+            std::string::npos)
+      << list.out;
+
+  // 0.05 mm: every settled box moves more than that, so the pallets are UNSTABLE.
+  r = Ctl({"submit", order, "--wait", "--max-displacement", "0.05", "--no-replan-unstable",
+           "--no-transport-test"});
+  EXPECT_EQ(r.exit_code, kNotStable) << r.out << r.err;
+  EXPECT_NE(r.out.find("verdict: UNSTABLE"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("pallet 1: UNSTABLE"), std::string::npos) << r.err;
 }
 
 }  // namespace
