@@ -12,7 +12,7 @@ palletplan_library(palletplan_bench_lib DIR bench
 
 add_executable(palletbench palletbench.cc)
 target_link_libraries(palletbench PRIVATE palletplan::bench_lib palletplan::app palletplan::api
-  palletplan::sequence CLI11::CLI11 absl::str_format)
+  palletplan::sequence CLI11::CLI11 absl::str_format absl::strings)
 
 add_executable(replay_bench replay_bench.cc)
 target_link_libraries(replay_bench PRIVATE palletplan::physics palletplan::api)

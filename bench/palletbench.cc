@@ -1,19 +1,36 @@
-// palletbench: plans order files in-process, the way palletd would, and
-// writes DIR/<name>.plan.json (docs/FORMATS.md plan shape, with the replay report)
-// and DIR/summary.csv:
+// palletbench: plans order files in-process, the way palletd would.
+//
+// Whole orders (the default; what `palletctl plan` does): app::PlanOrder
+// puts every case of each order on pallets and verifies each pallet. It
+// writes DIR/<name>.plan.json (the whole order's plan, the docs/FORMATS.md
+// multi-pallet plan file), DIR/<name>.pallet<K>.plan.json (each pallet's
+// plan, K from 1) and one line per order in DIR/order_summary.csv:
+//   order, cases ordered, cases placed, pallets, lower bound (max of the
+//   volume and the weight bound), STABLE pallets, utilisation (box volume
+//   over pallets x load space), min_util_but_last (the least full pallet
+//   but the last), seconds (the whole order), peak RSS, then verdict (STABLE
+//   only when every pallet is), plan_s, verify_s (the pallets' replays and
+//   re-plans), replanned (pallets the safety net re-planned), check errors
+//   (CheckOrderPlan: each pallet's placements, and every case accounted
+//   for), unplaced ("N x SKU: reason; ..."), cpu_s (user + system CPU time
+//   of the order's process, for comparisons on a loaded machine).
+//
+// One pallet per order (--one-pallet; what `palletctl plan --one-pallet`
+// does): app::PlanPallet, DIR/<name>.plan.json (a Plan) and DIR/summary.csv:
 //   order, boxes ordered, stacked, density, avg box support, avg face
 //   contacts, seconds, peak RSS, then verdict, replay seconds, checker errors,
 //   best k, robot-packable, volume utilisation (box volume over the
 //   pallet's length x width x max load height, the container measure of the
 //   BR benchmarks), attempts (plans made: > 1 when the replay safety net
 //   re-planned an UNSTABLE plan; `seconds` and `replay_s` are the returned
-//   plan's) and total_s (the whole pipeline, every attempt).
+//   plan's), total_s (the whole pipeline, every attempt) and cpu_s.
+//
 // Each order runs in a child process so that its peak RSS is its own.
 // Truss jobs (files with `parts` and `bins`, docs/FORMATS.md) among the inputs go
 // through the truss placer and the bin replay instead (bench/truss_run.h):
 // DIR/<name>.plan.json is the truss plan, the line goes to DIR/truss_summary.csv.
 //
-//   palletbench ORDER.json... --out DIR [planner options]
+//   palletbench ORDER.json... --out DIR [--one-pallet] [--max-pallets N] [planner options]
 // Every option of the option tables is a flag with palletctl's name
 // (`--resolution`, `--k-fixed`, ..., docs/OPTIONS.md); the older names
 // (`--resolution-mm`, `--k`, `--no-transport`, ...) still work.
@@ -24,6 +41,7 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <iostream>
 #include <map>
@@ -32,6 +50,8 @@
 
 #include "CLI/CLI.hpp"
 #include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "api/convert.h"
 #include "bench/csv.h"
 #include "bench/truss_run.h"
 #include "planner/metrics.h"
@@ -54,13 +74,26 @@ namespace {
 struct OrderFields {
   std::string head, tail;
 };
-absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string& out_dir,
-                                     const PipelineOptions& options) {
-  const std::string name = std::filesystem::path(path).stem().string();
-  ASSIGN_OR_RETURN(const RawOrder raw, ReadOrderFile(path));
+
+// The order of file `path` and its max_pallets (the file's, unless
+// `max_pallets` >= 0).
+struct BenchOrder {
+  Order order;
+  int max_pallets = 0;
+};
+absl::StatusOr<BenchOrder> ReadBenchOrder(const std::string& path, int max_pallets) {
+  ASSIGN_OR_RETURN(const v1::PlanOrderRequest request, ReadOrderRequestFile(path));
   OrderLimits limits;
   limits.max_boxes = 100000;
-  ASSIGN_OR_RETURN(const Order order, BuildOrder(raw, limits));
+  ASSIGN_OR_RETURN(Order order, BuildOrder(FromProto(PalletRequestOf(request)), limits));
+  return BenchOrder{std::move(order), max_pallets >= 0 ? max_pallets : request.max_pallets()};
+}
+
+absl::StatusOr<OrderFields> RunPallet(const std::string& path, const std::string& out_dir,
+                                      const PipelineOptions& options) {
+  const std::string name = std::filesystem::path(path).stem().string();
+  ASSIGN_OR_RETURN(const BenchOrder in, ReadBenchOrder(path, -1));
+  const Order& order = in.order;
   const auto start = std::chrono::steady_clock::now();
   ASSIGN_OR_RETURN(const VerifiedPlan result, app::PlanPallet(order, options, StopToken()));
   const double total_s =
@@ -82,10 +115,43 @@ absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string&
   return f;
 }
 
-// Runs RunOrder in a child; returns the order's summary line with the child's
-// peak RSS (MiB) after `seconds`, or its error line. `failed` is set on errors.
-std::string RunInChild(const std::string& path, const std::string& out_dir,
-                       const PipelineOptions& options, bool* failed) {
+absl::StatusOr<OrderFields> RunOrder(const std::string& path, const std::string& out_dir,
+                                     const PipelineOptions& options, int max_pallets) {
+  const std::string name = std::filesystem::path(path).stem().string();
+  ASSIGN_OR_RETURN(const BenchOrder in, ReadBenchOrder(path, max_pallets));
+  ASSIGN_OR_RETURN(const app::VerifiedOrder result,
+                   app::PlanOrder(in.order, options, in.max_pallets, StopToken()));
+  std::vector<const Plan*> pallets;
+  for (const VerifiedPlan& p : result.pallets) pallets.push_back(&p.plan);
+  const std::vector<std::string> errors = CheckOrderPlan(in.order, pallets, result.unplaced);
+  for (const std::string& e : errors) std::cerr << name << ": check: " << e << "\n";
+  const std::filesystem::path dir(out_dir);
+  RETURN_IF_ERROR(WritePlanFile((dir / (name + ".plan.json")).string(), result));
+  double least = 1;  // the least full pallet but the last
+  for (size_t k = 0; k < result.pallets.size(); ++k) {
+    RETURN_IF_ERROR(WritePlanFile(
+        (dir / absl::StrFormat("%s.pallet%d.plan.json", name, k + 1)).string(), result.pallets[k]));
+    if (k + 1 < result.pallets.size()) least = std::min(least, Utilisation(result.pallets[k].plan));
+  }
+  std::vector<std::string> unplaced;
+  for (const Unplaced& u : result.unplaced)
+    unplaced.push_back(absl::StrFormat("%d x %s: %s", u.quantity, u.sku, u.reason));
+  OrderFields f;
+  f.head = absl::StrFormat("%d,%d,%d,%d,%d,%.4f,%.4f,%.3f", result.cases_ordered,
+                           result.cases_placed(), result.pallets.size(), result.lower_bound,
+                           result.stable_pallets(), result.utilisation(),
+                           result.pallets.size() > 1 ? least : 0.0, result.runtime_s);
+  f.tail = absl::StrFormat("%s,%.3f,%.3f,%d,%d,%s", VerdictName(result.verdict()),
+                           result.planning_s, result.verification_s, result.replanned_pallets(),
+                           errors.size(), bench::CsvField(absl::StrJoin(unplaced, "; ")));
+  return f;
+}
+
+// Runs `run` (RunPallet or RunOrder of `path`) in a child; returns the
+// order's summary line with the child's peak RSS (MiB) after `seconds` and
+// its CPU time (s) at the end, or its error line. `failed` is set on errors.
+std::string RunInChild(const std::string& path,
+                       const std::function<absl::StatusOr<OrderFields>()>& run, bool* failed) {
   const std::string name = std::filesystem::path(path).stem().string();
   *failed = true;
   int fds[2];
@@ -94,7 +160,7 @@ std::string RunInChild(const std::string& path, const std::string& out_dir,
   if (pid == 0) {
     close(fds[0]);
     // "+head\ntail" or "-error".
-    const absl::StatusOr<OrderFields> f = RunOrder(path, out_dir, options);
+    const absl::StatusOr<OrderFields> f = run();
     const std::string msg = f.ok() ? "+" + f->head + "\n" + f->tail : "-" + f.status().ToString();
     if (write(fds[1], msg.data(), msg.size()) < 0) _exit(2);
     _exit(0);
@@ -112,8 +178,10 @@ std::string RunInChild(const std::string& path, const std::string& out_dir,
   if (msg[0] != '+') return bench::CsvErrorLine(name, msg.substr(1));
   const size_t nl = msg.find('\n');
   *failed = false;
-  return absl::StrFormat("%s,%s,%.1f,%s", bench::CsvField(name), msg.substr(1, nl - 1),
-                         usage.ru_maxrss / 1024.0, msg.substr(nl + 1));
+  const double cpu_s = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+                       (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) / 1e6;
+  return absl::StrFormat("%s,%s,%.1f,%s,%.2f", bench::CsvField(name), msg.substr(1, nl - 1),
+                         usage.ru_maxrss / 1024.0, msg.substr(nl + 1), cpu_s);
 }
 
 }  // namespace
@@ -125,8 +193,18 @@ int main(int argc, char** argv) {
   std::vector<std::string> files;
   std::string out_dir;
   PipelineOptions options;
+  bool one_pallet = false;
+  int max_pallets = -1;
   app.add_option("orders", files, "order files (docs/FORMATS.md pallet order JSON)")->required();
   app.add_option("--out", out_dir, "output directory")->required();
+  CLI::Option* one = app.add_flag(
+      "--one-pallet", one_pallet,
+      "plan one pallet per order (app::PlanPallet, DIR/summary.csv) instead of the whole order "
+      "(app::PlanOrder, DIR/order_summary.csv)");
+  app.add_option("--max-pallets", max_pallets,
+                 "whole orders: at most N pallets (default: the file's max_pallets, 0 = no limit)")
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(one);
   // Every option of the tables (docs/OPTIONS.md), with palletctl's names and
   // the older palletbench spellings; --threads too (a server setting there).
   OptionFlags<BeamSearchParams> beam_flags;
@@ -150,10 +228,16 @@ int main(int argc, char** argv) {
     }
   }
   std::filesystem::create_directories(out_dir);
-  std::ofstream csv(std::filesystem::path(out_dir) / "summary.csv");
+  std::ofstream csv(std::filesystem::path(out_dir) /
+                    (one_pallet ? "summary.csv" : "order_summary.csv"));
   const std::string header =
-      "order,boxes_ordered,stacked,density,avg_box_support,avg_face_contacts,seconds,peak_rss_mib,"
-      "verdict,replay_s,check_errors,best_k,robot_packable,utilisation,attempts,total_s";
+      one_pallet
+          ? "order,boxes_ordered,stacked,density,avg_box_support,avg_face_contacts,seconds,"
+            "peak_rss_mib,verdict,replay_s,check_errors,best_k,robot_packable,utilisation,"
+            "attempts,total_s,cpu_s"
+          : "order,cases_ordered,cases_placed,pallets,lower_bound,stable_pallets,utilisation,"
+            "min_util_but_last,seconds,peak_rss_mib,verdict,plan_s,verify_s,replanned,"
+            "check_errors,unplaced,cpu_s";
   csv << header << "\n";
   std::cout << header << std::endl;
   int failures = 0;
@@ -182,7 +266,13 @@ int main(int argc, char** argv) {
       continue;
     }
     bool failed = false;
-    const std::string line = RunInChild(f, out_dir, options, &failed);
+    const std::string line = RunInChild(
+        f,
+        [&]() {
+          return one_pallet ? RunPallet(f, out_dir, options)
+                            : RunOrder(f, out_dir, options, max_pallets);
+        },
+        &failed);
     failures += failed;
     csv << line << "\n";
     csv.flush();
