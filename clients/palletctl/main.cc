@@ -37,6 +37,7 @@ namespace palletplan::palletctl {
   X(Health)                   \
   X(Sequence)                 \
   X(Truss)                    \
+  X(Render)                   \
   X(Submit)                   \
   X(Status)                   \
   X(Watch)                    \

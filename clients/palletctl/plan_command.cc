@@ -1,4 +1,4 @@
-// palletctl plan ORDER.json [-o PLAN.json] [planner flags]: sends the whole
+// palletctl plan ORDER.json [-o PLAN.json] [--render OUT] [planner flags]: sends the whole
 // order (a PlanOrderRequest file; flags override its options) to PlanOrder,
 // writes the returned pallets (a palletplan.v1.PlanOrderResponse file) and
 // prints one line per pallet and the order's totals. With --one-pallet it
@@ -9,11 +9,13 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <vector>
 
 #include "api/convert.h"
 #include "api/plan_files.h"
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 
@@ -25,6 +27,7 @@ constexpr double kDefaultDeadlineS = 600;
 struct PlanArgs : FileArgs {
   PlanFlags flags;
   OrderFlags order;
+  RenderFlags render;  // --render OUT
 };
 
 constexpr FileCommandText kText = {
@@ -36,19 +39,24 @@ constexpr FileCommandText kText = {
     "plan file to write (a palletplan.v1.PlanOrderResponse in JSON; with --one-pallet a "
     "palletplan.v1.Plan); none = not written"};
 
-// Writes `plan` to -o, prints `summary` (--json: `json` with the file and
-// the exit code) and returns `code`.
+// Writes `plan` to -o and the picture of `pallets` to --render, prints
+// `summary` (--json: `json` with the files and the exit code) and returns
+// `code`.
 int Finish(const GlobalOptions& global, const PlanArgs& args,
-           const google::protobuf::Message& plan, ExitCode code, nlohmann::json json,
+           const google::protobuf::Message& plan, const std::vector<v1::Plan>& pallets,
+           const v1::PlanPalletRequest& order, ExitCode code, nlohmann::json json,
            const std::function<void()>& summary) {
   if (const int rc = WriteOutputFile(global, args.output, plan); rc != kOk) return rc;
+  if (const int rc = WritePlanPicture(global, args.render, pallets, &order); rc != kOk) return rc;
   if (global.json) {
     json["plan_file"] = args.output;
+    if (!args.render.path.empty()) json["picture_file"] = args.render.path;
     json["exit_code"] = static_cast<int>(code);
     PrintJson(json);
   } else {
     summary();
     if (!args.output.empty()) std::cout << "plan file:      " << args.output << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -60,13 +68,13 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
   }
   args.flags.ApplyTo(request->mutable_options());
   args.order.ApplyTo(&*request);
+  const v1::PlanPalletRequest one = PalletRequestOf(*request);
   if (args.order.one_pallet()) {
     const auto called = CallPalletd(global, "PlanPallet", kDefaultDeadlineS,
-                                    &v1::PalletService::Stub::PlanPallet,
-                                    PalletRequestOf(*request));
+                                    &v1::PalletService::Stub::PlanPallet, one);
     if (called.rc != kOk) return called.rc;
     const v1::Plan& plan = called.response.plan();
-    return Finish(global, args, plan, ExitCodeForPlan(plan),
+    return Finish(global, args, plan, {plan}, one, ExitCodeForPlan(plan),
                   PlanSummaryJson(plan, called.seconds),
                   [&] { PrintPlanSummary(std::cout, plan, called.seconds); });
   }
@@ -74,8 +82,8 @@ int RunPlan(const GlobalOptions& global, const PlanArgs& args) {
                                   &v1::PalletService::Stub::PlanOrder, *request);
   if (called.rc != kOk) return called.rc;
   const v1::PlanOrderResponse& order = called.response;
-  return Finish(global, args, order, ExitCodeForOrder(order),
-                OrderSummaryJson(order, called.seconds),
+  return Finish(global, args, order, {order.pallets().begin(), order.pallets().end()}, one,
+                ExitCodeForOrder(order), OrderSummaryJson(order, called.seconds),
                 [&] { PrintOrderSummary(std::cout, order, called.seconds); });
 }
 
@@ -85,6 +93,9 @@ Command RegisterPlanCommand(CLI::App& root, const GlobalOptions& global) {
   auto [sub, args] = FileCommand<PlanArgs>(root, kText);
   args->order.AddTo(sub);
   args->flags.AddTo(sub);
+  args->render.AddPathTo(sub, "--render",
+                         "also draw the plan (every pallet of a whole order): OUT.svg, OUT.png or "
+                         "OUT.html");
   return Bind(sub, global, args, RunPlan);
 }
 

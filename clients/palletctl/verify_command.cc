@@ -16,6 +16,7 @@
 #include "api/plan_files.h"
 #include "clients/palletctl/common.h"
 #include "clients/palletctl/plan_flags.h"
+#include "clients/palletctl/render_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/pallet.grpc.pb.h"
 
@@ -27,6 +28,7 @@ constexpr double kDefaultDeadlineS = 300;
 struct VerifyArgs : FileArgs {
   std::string order_path;
   PlanFlags flags;
+  RenderFlags render;  // --render OUT
 };
 
 constexpr FileCommandText kText = {
@@ -58,12 +60,13 @@ int VerifyPlan(const GlobalOptions& global, const VerifyArgs& args,
   v1::VerifyPlanResponse response;
   double call_s = 0;
   if (const int rc = VerifyOne(global, request, &response, &call_s); rc != kOk) return rc;
-  if (!args.output.empty()) {
-    // The plan as given, with this report as its verification.
-    v1::Plan verified = request.plan();
-    *verified.mutable_verification() = response.verification();
-    if (const int rc = WriteOutputFile(global, args.output, verified); rc != kOk) return rc;
-  }
+  // The plan as given, with this report as its verification.
+  v1::Plan verified = request.plan();
+  *verified.mutable_verification() = response.verification();
+  if (const int rc = WriteOutputFile(global, args.output, verified); rc != kOk) return rc;
+  if (const int rc = WritePlanPicture(global, args.render, {verified}, &request.order());
+      rc != kOk)
+    return rc;
   ExitCode code = ExitCodeForVerification(response.verification());
   if (response.violations_size() > 0) code = kNotStable;
   if (global.json) {
@@ -71,11 +74,13 @@ int VerifyPlan(const GlobalOptions& global, const VerifyArgs& args,
     out["violations"] = nlohmann::json(std::vector<std::string>(response.violations().begin(),
                                                                response.violations().end()));
     out["plan_file"] = args.input;
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
     out["exit_code"] = static_cast<int>(code);
     PrintJson(out);
   } else {
     PrintVerificationSummary(std::cout, response.verification(), request.plan(), call_s);
     for (const std::string& v : response.violations()) std::cout << "violates order: " << v << "\n";
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -137,13 +142,20 @@ int VerifyOrderPlan(const GlobalOptions& global, const VerifyArgs& args,
                                  v.reason().empty() ? "" : ": ", v.reason()));
   }
   if (const int rc = WriteOutputFile(global, args.output, file); rc != kOk) return rc;
+  if (const int rc = WritePlanPicture(global, args.render,
+                                      {file.pallets().begin(), file.pallets().end()},
+                                      &request.order());
+      rc != kOk)
+    return rc;
   if (global.json) {
-    PrintJson({{"pallets", pallets},
-               {"stable_pallets", stable},
-               {"violations", violations},
-               {"plan_file", args.input},
-               {"call_s", call_s},
-               {"exit_code", static_cast<int>(code)}});
+    nlohmann::json out = {{"pallets", pallets},
+                          {"stable_pallets", stable},
+                          {"violations", violations},
+                          {"plan_file", args.input},
+                          {"call_s", call_s},
+                          {"exit_code", static_cast<int>(code)}};
+    if (!args.render.path.empty()) out["picture_file"] = args.render.path;
+    PrintJson(out);
   } else {
     std::cout << "plan:           " << (file.order_id().empty() ? "(no id)" : file.order_id())
               << ", " << file.pallets_size() << " pallets\n";
@@ -152,6 +164,7 @@ int VerifyOrderPlan(const GlobalOptions& global, const VerifyArgs& args,
               << " pallets STABLE\n";
     for (const std::string& v : violations) std::cout << "violates order: " << v << "\n";
     std::cout << absl::StrFormat("runtime:        calls %.2f s\n", call_s);
+    if (!args.render.path.empty()) std::cout << "picture:        " << args.render.path << "\n";
   }
   return code;
 }
@@ -184,6 +197,8 @@ Command RegisterVerifyCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--order", args->order_path, "the order the plan was made for (masses, limits)")
       ->required();
   args->flags.AddReplayTo(sub);
+  args->render.AddPathTo(sub, "--render",
+                         "also draw the plan with this replay: OUT.svg, OUT.png or OUT.html");
   return Bind(sub, global, args, RunVerify);
 }
 
