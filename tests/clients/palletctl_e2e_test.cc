@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <string>
@@ -416,8 +417,17 @@ std::string WriteOrder(const std::string& dir, const v1::PlanOrderRequest& order
 TEST_F(PalletctlTest, PlanWritesEveryPalletOfAThreePalletOrderAndALineEach) {
   const std::string order = WriteOrder(dir_, palletplan::testing::ThreePalletOrder());
   const std::string plan_path = dir_ + "/plan.json";
-  const RunResult r = Ctl({"plan", order, "-o", plan_path});
+  const RunResult r = Ctl({"plan", order, "-o", plan_path, "--render", dir_ + "/plan.svg"});
   ASSERT_EQ(r.exit_code, kOk) << r.out << r.err;
+  // The picture has a panel per pallet.
+  EXPECT_NE(r.out.find("picture:        " + dir_ + "/plan.svg\n"), std::string::npos) << r.out;
+  std::ifstream svg(dir_ + "/plan.svg");
+  const std::string picture((std::istreambuf_iterator<char>(svg)), std::istreambuf_iterator<char>());
+  size_t panels = 0;
+  for (size_t at = picture.find("class=\"pallet-panel\""); at != std::string::npos;
+       at = picture.find("class=\"pallet-panel\"", at + 1))
+    ++panels;
+  EXPECT_EQ(panels, 3u);
   v1::PlanOrderResponse plan;
   ASSERT_TRUE(ReadJsonFile(plan_path, &plan).ok());  // the canonical JSON of the response
   ASSERT_EQ(plan.pallets_size(), 3);

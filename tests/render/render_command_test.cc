@@ -1,12 +1,15 @@
 // palletctl render end to end (the binary, no server): the pictures in
 // docs/pictures/ are what the commands that README.md and docs/ name make,
 // byte for byte; several plans give several panels; a truss plan is told
-// from a pallet plan; bad names and bad plans exit 2 and 3 naming why.
+// from a pallet plan, a whole order's plan file gives a panel per pallet;
+// bad names and bad plans exit 2 and 3 naming why.
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "api/plan_files.h"
 #include "gtest/gtest.h"
+#include "palletplan/v1/pallet.pb.h"
 #include "tests/clients/subprocess.h"
 #include "tests/render/picture_checks.h"
 
@@ -74,6 +77,29 @@ TEST(RenderCommand, SeveralPlansOnePanelEachAndHtml) {
   const RunResult h = Render({kData + "/plans/planner_rnd05.plan.json", "-o", dir + "/one.html"});
   ASSERT_EQ(h.exit_code, 0) << h.err;
   EXPECT_NE(testing::ReadFileOrDie(dir + "/one.html").find("palletplan-scene"), std::string::npos);
+}
+
+// A whole order's plan file (palletctl plan -o): one panel per pallet, and
+// beside a single Plan file its pallets come first.
+TEST(RenderCommand, AWholeOrderPlanFileGivesAPanelPerPallet) {
+  const std::string dir = palletplan::testing::MakeTempDir();
+  v1::PlanOrderResponse order;
+  for (const char* name : {"planner_palDay1R1", "planner_rnd05"}) {
+    ASSERT_TRUE(ReadJsonFile(kData + "/plans/" + name + ".plan.json", order.add_pallets()).ok());
+  }
+  order.mutable_metrics()->set_pallets(2);
+  ASSERT_TRUE(WriteJsonFile(dir + "/order.plan.json", order).ok());
+  RunResult r = Render({dir + "/order.plan.json", "-o", dir + "/order.svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  auto doc = testing::SvgDoc::Parse(testing::ReadFileOrDie(dir + "/order.svg"));
+  ASSERT_NE(doc, nullptr);
+  EXPECT_EQ(doc->Select("//s:g[@class='pallet-panel']").size(), 2u);
+  r = Render({dir + "/order.plan.json", kData + "/plans/planner_palDay1R1.plan.json", "-o",
+              dir + "/three.svg"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  doc = testing::SvgDoc::Parse(testing::ReadFileOrDie(dir + "/three.svg"));
+  ASSERT_NE(doc, nullptr);
+  EXPECT_EQ(doc->Select("//s:g[@class='pallet-panel']").size(), 3u);
 }
 
 TEST(RenderCommand, ATrussPlanIsDrawnBinByBin) {
