@@ -67,9 +67,12 @@ struct VerifiedOrder {
 // the loading sequence and the verification of PlanPallet
 // (VerifyAndReplan: the replay with the transport test as options.replay
 // says, the safety net re-planning that pallet's own cases), stopped by
-// `stop` or at options.time_limit_s for the whole order. The pallets are
-// verified on options.beam.threads threads (0 = one per core, at most one
-// per pallet); the result does not depend on it. Progress: PLANNING with
+// `stop` or at options.time_limit_s for the whole order. The cases a
+// stricter re-plan leaves off go back to the planner once, with the last
+// pallet's cases; its pallets (verified the same way) replace the last one
+// when they hold more cases, else those cases stay unplaced with the
+// reason. The pallets are verified on options.beam.threads threads (0 = one
+// per core, at most one per pallet); the result does not depend on it. Progress: PLANNING with
 // `pallet` the one being planned, then VERIFYING with `pallet` the one
 // replaying (pallets_done / pallets_total). Errors as PlanPallet's.
 absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOptions& options,

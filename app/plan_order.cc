@@ -11,6 +11,7 @@
 #include "absl/synchronization/mutex.h"
 #include "app/operations.h"
 #include "planner/order_planner.h"
+#include "planner/status.h"
 
 namespace palletplan::app {
 namespace {
@@ -50,6 +51,13 @@ class VerifyProgress {
     absl::MutexLock lock(&mu_);
     ++done_;
   }
+  // From now on the order has `total` pallets of which `done` are verified.
+  void Restart(int done, int total) {
+    absl::MutexLock lock(&mu_);
+    done_ = done;
+    base_.pallets_total = total;
+    for (Progress& p : last_) p.pallets_total = total;
+  }
 
  private:
   Progress& Last(int index) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
@@ -59,8 +67,8 @@ class VerifyProgress {
   }
 
   const ProgressSink& sink_;
-  const Progress base_;
   absl::Mutex mu_;
+  Progress base_ ABSL_GUARDED_BY(mu_);
   std::vector<Progress> last_ ABSL_GUARDED_BY(mu_);  // per pallet
   int done_ ABSL_GUARDED_BY(mu_) = 0;                // pallets verified
 };
@@ -168,68 +176,113 @@ absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOption
   out.stopped = planned.stopped;
   out.unplaced = std::move(planned.unplaced);
 
-  // Every pallet: its loading order, then its replay and safety net on its
-  // own cases, on `threads` threads; each result lands at its pallet's index.
+  // Pallets `plans`, the order's from index `first`: each its loading order,
+  // then its replay and safety net on its own cases, on `threads` threads;
+  // each result lands at its pallet's index. `left` gets, per case type,
+  // what a stricter re-plan left off them, `reasons` why.
   const Clock::time_point verify_start = Clock::now();
-  const int n = static_cast<int>(planned.pallets.size());
-  const int threads = std::clamp(options.beam.threads > 0
-                                     ? options.beam.threads
-                                     : static_cast<int>(std::thread::hardware_concurrency()),
-                                 1, std::max(1, n));
   Progress verifying = base;
   verifying.phase = "VERIFYING";
-  verifying.pallets_total = n;
+  verifying.pallets_total = static_cast<int>(planned.pallets.size());
   verifying.boxes_placed = static_cast<int>(out.cases_ordered - out.cases_unplaced());
   VerifyProgress report(progress, verifying);
-  std::vector<std::optional<absl::StatusOr<VerifiedPlan>>> results(n);
-  std::atomic<int> next{0};
-  auto work = [&] {
-    for (int i; (i = next.fetch_add(1)) < n;) {
-      const Order mine = CasesOf(order, planned.pallets[i]);
-      PipelineOptions o = options;
-      if (threads > 1) o.beam.threads = 1;  // the pallets share the cores
-      o.replay.on_box = [&report, i](int done, int total) {
-        report.Report(i, [&](Progress& p) {
-          p.replay_done = done, p.replay_total = total;
-          p.transport_direction.clear(), p.transport_g = 0;
-        });
-      };
-      o.replay.on_transport_level = [&report, i](const std::string& direction, double g) {
-        report.Report(i, [&](Progress& p) { p.transport_direction = direction, p.transport_g = g; });
-      };
-      const ProgressFn on_replan = [&report, i](const PlanProgress& pp) {
-        report.Report(i, [&](Progress& p) { p.k = pp.k, p.iteration = pp.iteration; });
-      };
-      report.Report(i, [](Progress&) {});
-      ApplyLoadingSequence(planned.pallets[i], options.robot);
-      results[i] = VerifyAndReplan(mine, std::move(planned.pallets[i]), o, token, on_replan);
-      report.Done();
+  using Verified = absl::StatusOr<std::vector<VerifiedPlan>>;
+  const auto verify = [&](std::vector<Plan> plans, int first, std::vector<int64_t>& left,
+                          std::vector<Unplaced>& reasons) -> Verified {
+    const int n = static_cast<int>(plans.size());
+    const int threads = std::clamp(options.beam.threads > 0
+                                       ? options.beam.threads
+                                       : static_cast<int>(std::thread::hardware_concurrency()),
+                                   1, std::max(1, n));
+    std::vector<Order> mine;
+    for (const Plan& p : plans) mine.push_back(CasesOf(order, p));
+    std::vector<std::optional<absl::StatusOr<VerifiedPlan>>> results(n);
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int i; (i = next.fetch_add(1)) < n;) {
+        const int k = first + i;
+        PipelineOptions o = options;
+        if (threads > 1) o.beam.threads = 1;  // the pallets share the cores
+        o.replay.on_box = [&report, k](int done, int total) {
+          report.Report(k, [&](Progress& p) {
+            p.replay_done = done, p.replay_total = total;
+            p.transport_direction.clear(), p.transport_g = 0;
+          });
+        };
+        o.replay.on_transport_level = [&report, k](const std::string& direction, double g) {
+          report.Report(k,
+                        [&](Progress& p) { p.transport_direction = direction, p.transport_g = g; });
+        };
+        const ProgressFn on_replan = [&report, k](const PlanProgress& pp) {
+          report.Report(k, [&](Progress& p) { p.k = pp.k, p.iteration = pp.iteration; });
+        };
+        report.Report(k, [](Progress&) {});
+        ApplyLoadingSequence(plans[i], options.robot);
+        results[i] = VerifyAndReplan(mine[i], std::move(plans[i]), o, token, on_replan);
+        report.Done();
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    std::vector<VerifiedPlan> verified;
+    for (int i = 0; i < n; ++i) {
+      if (!results[i]->ok()) return results[i]->status();
+      VerifiedPlan& v = **results[i];
+      const std::vector<int64_t> off = CasesLeft(mine[i], {v.plan});
+      for (size_t t = 0; t < off.size(); ++t) left[t] += off[t];
+      for (Unplaced& u : v.plan.unplaced) {
+        u.reason = absl::StrCat("left off pallet ", first + i + 1,
+                                " by the replay safety net's re-plan with stricter statics: ",
+                                u.reason);
+        reasons.push_back(std::move(u));
+      }
+      v.plan.unplaced.clear();
+      verified.push_back(std::move(v));
     }
+    return verified;
   };
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (std::thread& t : pool) t.join();
-  out.verification_s = Since(verify_start);
+  const auto any = [](const std::vector<int64_t>& v) {
+    return std::any_of(v.begin(), v.end(), [](int64_t q) { return q > 0; });
+  };
 
-  for (int i = 0; i < n; ++i) {
-    if (!results[i]->ok()) return results[i]->status();
-    VerifiedPlan& v = **results[i];
-    // What a stricter re-plan left off this pallet is the order's.
-    for (Unplaced& u : v.plan.unplaced) {
-      u.reason = absl::StrCat("left off pallet ", i + 1,
-                              " by the replay safety net's re-plan with stricter statics: ",
-                              u.reason);
-      out.unplaced.push_back(std::move(u));
+  std::vector<int64_t> left(order.case_types.size(), 0);
+  std::vector<Unplaced> left_reasons;
+  ASSIGN_OR_RETURN(out.pallets, verify(std::move(planned.pallets), 0, left, left_reasons));
+  // What stricter re-plans left off goes back to the planner once, with the
+  // last pallet's cases (it is the least full): the result replaces that
+  // pallet when it holds more cases.
+  if (any(left) && !token.stop_requested()) {
+    const int kept = static_cast<int>(out.pallets.size()) - 1;
+    Order again = CasesOf(order, out.pallets.back().plan);
+    for (size_t t = 0; t < left.size(); ++t) again.case_types[t].quantity += left[t];
+    OrderPlan more = palletplan::PlanOrder(again, WithRobotConstraint(options, options.beam),
+                                           max_pallets > 0 ? max_pallets - kept : 0, token);
+    report.Restart(kept, kept + static_cast<int>(more.pallets.size()));
+    std::vector<int64_t> left_again(left.size(), 0);
+    std::vector<Unplaced> reasons_again;
+    ASSIGN_OR_RETURN(std::vector<VerifiedPlan> round,
+                     verify(std::move(more.pallets), kept, left_again, reasons_again));
+    int64_t before = static_cast<int64_t>(out.pallets.back().plan.placements.size());
+    int64_t after = 0;
+    for (const VerifiedPlan& v : round) after += static_cast<int64_t>(v.plan.placements.size());
+    if (more.stopped == StopReason::kNone && after > before) {
+      out.pallets.pop_back();
+      for (VerifiedPlan& v : round) out.pallets.push_back(std::move(v));
+      left_reasons = std::move(reasons_again);
+      for (Unplaced& u : more.unplaced) left_reasons.push_back(std::move(u));
     }
-    v.plan.unplaced.clear();
-    out.pallets.push_back(std::move(v));
   }
+  for (Unplaced& u : left_reasons) out.unplaced.push_back(std::move(u));
+  out.verification_s = Since(verify_start);
+  const int n = static_cast<int>(out.pallets.size());
   out.runtime_s = Since(start);
   if (progress) {
     Progress done = verifying;
     done.pallet = n;
     done.pallets_done = n;
+    done.pallets_total = n;
     done.boxes_placed = static_cast<int>(out.cases_placed());
     progress(done);
   }

@@ -260,5 +260,30 @@ TEST(PlanOrderTest, MaxPalletsAndAStopLeaveTheRestUnplacedWithTheReason) {
   ExpectAccounted(order, *stopped);
 }
 
+// A stricter re-plan of the safety net may leave cases off its pallet; they
+// go back to the planner with the last pallet's cases. With this order and
+// injected replay (a plan with an odd count of cases is UNSTABLE), the
+// re-plan of pallet 2 left 3 cases of B off, which came back unplaced
+// before this second round; now every case is on a pallet.
+TEST(PlanOrderTest, CasesAStricterReplanLeftOffGoOnAPalletAgain) {
+  Order order = testing::RandomOrder(5);
+  for (CaseType& c : order.case_types) c.quantity *= 4;
+  PipelineOptions o = Fast();
+  o.beam.threads = 1;
+  o.replay_fn = [](const Plan& plan, const physics::ReplayParams&, StopToken) {
+    StabilityReport r;
+    r.verdict = plan.placements.size() % 2 ? Verdict::kUnstable : Verdict::kStable;
+    if (r.verdict == Verdict::kUnstable) r.reason = "odd (injected)";
+    return absl::StatusOr<StabilityReport>(r);
+  };
+  absl::StatusOr<VerifiedOrder> out = PlanOrder(order, o, 0, StopToken());
+  ASSERT_TRUE(out.ok()) << out.status();
+  EXPECT_GE(out->replanned_pallets(), 1);
+  EXPECT_EQ(out->cases_unplaced(), 0);
+  for (const Unplaced& u : out->unplaced) ADD_FAILURE() << u.quantity << " x " << u.sku << ": " << u.reason;
+  EXPECT_EQ(out->verdict(), Verdict::kStable) << out->verdict_reason();
+  ExpectAccounted(order, *out);
+}
+
 }  // namespace
 }  // namespace palletplan::app
