@@ -202,16 +202,29 @@ absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOption
       for (int i; (i = next.fetch_add(1)) < n;) {
         const int k = first + i;
         PipelineOptions o = options;
-        if (threads > 1) o.beam.threads = 1;  // the pallets share the cores
+        if (threads > 1) {  // the pallets share the cores
+          o.beam.threads = 1;
+          o.replay.transport_threads = 1;
+        }
+        const int directions = o.replay.transport_test ? 4 : 0;
         o.replay.on_box = [&report, k](int done, int total) {
           report.Report(k, [&](Progress& p) {
             p.replay_done = done, p.replay_total = total;
             p.transport_direction.clear(), p.transport_g = 0;
+            p.transport_directions_done = 0, p.transport_directions_total = 0;
           });
         };
-        o.replay.on_transport_level = [&report, k](const std::string& direction, double g) {
-          report.Report(k,
-                        [&](Progress& p) { p.transport_direction = direction, p.transport_g = g; });
+        o.replay.on_transport_level = [&report, k, directions](const std::string& direction,
+                                                               double g) {
+          report.Report(k, [&](Progress& p) {
+            p.transport_direction = direction, p.transport_g = g;
+            p.transport_directions_total = directions;
+          });
+        };
+        o.replay.on_transport_direction = [&report, k, directions](const std::string&, int done) {
+          report.Report(k, [&](Progress& p) {
+            p.transport_directions_done = done, p.transport_directions_total = directions;
+          });
         };
         const ProgressFn on_replan = [&report, k](const PlanProgress& pp) {
           report.Report(k, [&](Progress& p) { p.k = pp.k, p.iteration = pp.iteration; });

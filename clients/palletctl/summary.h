@@ -25,7 +25,7 @@ ExitCode ExitCodeForOrder(const palletplan::v1::PlanOrderResponse& order);
 
 // A few lines: boxes stacked / ordered (and what was not placed), density,
 // avg support, face contacts, verdict, first box that moved, transport
-// figures, runtimes. `call_s` is the wall time of the RPC as the client saw it.
+// figures (levels held, EUMOS 40509 verdicts), runtimes. `call_s` is the wall time of the RPC as the client saw it.
 void PrintPlanSummary(std::ostream& out, const palletplan::v1::Plan& plan, double call_s);
 void PrintVerificationSummary(std::ostream& out, const palletplan::v1::Verification& v,
                               const palletplan::v1::Plan& plan, double call_s);
@@ -40,6 +40,11 @@ void PrintOrderSummary(std::ostream& out, const palletplan::v1::PlanOrderRespons
 // "STABLE, held +x 0.50 -x 0.50 +y 0.45 -y 0.50 g" / "UNSTABLE (reason)":
 // a verification in one phrase, for the per-pallet lines.
 std::string VerificationBrief(const palletplan::v1::Verification& v);
+// The transport test's lines of those summaries: "transport held: +x 0.50 g
+// ..." and "EUMOS 40509:    +x pass 0.50 g, ..." (each direction's verdict at
+// its level, the deformation limits, the reason of each direction that
+// failed). Nothing when the test was off.
+void PrintTransportSummary(std::ostream& out, const palletplan::v1::Verification& v);
 
 // The same as JSON: {"order_id", "metrics": {...}, "unplaced": [...],
 // "verification": {... without the per-box list ...}, "call_s"} (message
