@@ -47,9 +47,14 @@ class VerifyProgress {
     p.pallets_done = done_;
     sink_(p);
   }
-  void Done() {
+  // Pallet `index` is verified: its last report goes out with the count.
+  void Done(int index) {
     absl::MutexLock lock(&mu_);
     ++done_;
+    if (!sink_) return;
+    Progress& p = Last(index);
+    p.pallets_done = done_;
+    sink_(p);
   }
   // From now on the order has `total` pallets of which `done` are verified.
   void Restart(int done, int total) {
@@ -232,7 +237,7 @@ absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOption
         report.Report(k, [](Progress&) {});
         ApplyLoadingSequence(plans[i], options.robot);
         results[i] = VerifyAndReplan(mine[i], std::move(plans[i]), o, token, on_replan);
-        report.Done();
+        report.Done(k);
       }
     };
     std::vector<std::thread> pool;

@@ -201,6 +201,13 @@ bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobE
     if (done->result().has_pallet()) {
       PrintTransportSummary(std::cout, done->result().pallet().plan().verification());
     }
+    // A whole order: each pallet's verdict and transport lines.
+    const v1::PlanOrderResponse& order = done->result().order();
+    for (int k = 0; k < order.pallets_size(); ++k) {
+      const v1::Verification& v = order.pallets(k).verification();
+      std::cout << "pallet " << k + 1 << ": " << v1::Verdict_Name(v.verdict()) << "\n";
+      PrintTransportSummary(std::cout, v);
+    }
   }
   return true;
 }

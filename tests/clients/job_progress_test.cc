@@ -102,5 +102,38 @@ TEST(JobProgressTest, ABarRedrawnInPlaceOnATerminal) {
       << s;
 }
 
+// A whole order's events: the cases planned pallet by pallet, then the
+// pallets verified; the text names the pallet, the bar never goes back.
+TEST(JobProgressTest, AWholeOrderShowsItsPalletsAndTheBarOnlyGrows) {
+  v1::JobEvent e = Event(v1::JOB_RUNNING, "PLANNING");
+  v1::JobProgress* p = e.mutable_progress();
+  p->set_boxes_total(90);
+  p->set_pallets_lower_bound(3);
+  p->set_pallet(2);
+  p->set_pallets_done(1);
+  p->set_boxes_placed(55);
+  EXPECT_EQ(ProgressText(*p), "PLANNING pallet 2 (1 done, lower bound 3) boxes 55/90");
+  double last = 0;
+  std::vector<v1::JobEvent> events;
+  for (int placed : {0, 40, 80}) {
+    p->set_boxes_placed(placed);
+    events.push_back(e);
+  }
+  p->set_phase("VERIFYING");
+  p->set_pallets_total(3);
+  for (int done = 0; done <= 3; ++done) {
+    p->set_pallets_done(done);
+    events.push_back(e);
+  }
+  EXPECT_EQ(ProgressText(events.back().progress()).rfind("VERIFYING pallet 2 of 3 (3 done)", 0), 0u);
+  for (const v1::JobEvent& ev : events) {
+    const double f = ProgressFraction(ev);
+    EXPECT_GE(f, last);
+    EXPECT_LT(f, 1);
+    last = f;
+  }
+  EXPECT_GT(last, 0.9);
+}
+
 }  // namespace
 }  // namespace palletplan::palletctl

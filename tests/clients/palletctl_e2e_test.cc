@@ -171,7 +171,9 @@ TEST_F(PalletctlTest, SubmitWaitFollowsTheTransportTestAndShowsItsEumosVerdicts)
   EXPECT_NE(r.out.find("SUCCEEDED DONE"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" directions 4/4\n"), std::string::npos) << r.out;
   EXPECT_EQ(r.out.find("\r"), std::string::npos) << r.out;  // no bar off a terminal
-  EXPECT_NE(r.out.find("verdict: STABLE\ntransport held:"), std::string::npos) << r.out;
+  // The order's verdict, then each pallet's (here one) with its transport lines.
+  EXPECT_NE(r.out.find("verdict: STABLE\npallet 1: STABLE\ntransport held:"), std::string::npos)
+      << r.out;
   EXPECT_NE(r.out.find("EUMOS 40509:    +x "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(" 0.80 g, -x "), std::string::npos) << r.out;  // +x forward: 0.8 g
 }
