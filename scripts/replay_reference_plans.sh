@@ -15,15 +15,16 @@
 #       at the end; one summary line per plan on stdout
 #
 # Environment: DATA (default /work/shared/data), the shared data's root;
-# PLANNER_FLAGS (default "--algorithm schuster --no-robot-constraint": the
-# default planner of c911e4a, which made the measured plans; empty for a
+# PLANNER_FLAGS (default "--algorithm schuster --no-robot-constraint
+# --one-pallet": the default planner of c911e4a, which made the measured
+# plans, one pallet per order as palletbench then planned; empty for a
 # palletbench from before those flags);
 # PLAN_GROUPS (default "s1 nist br s2 s2-cm15 eb"); ONLY / SKIP: plan names
 # (space-separated) to replay alone / to leave out.
 set -euo pipefail
 DATA=${DATA:-/work/shared/data}
 PLAN_GROUPS=${PLAN_GROUPS:-s1 nist br s2 s2-cm15 eb}
-PLANNER_FLAGS=${PLANNER_FLAGS-"--algorithm schuster --no-robot-constraint"}
+PLANNER_FLAGS=${PLANNER_FLAGS-"--algorithm schuster --no-robot-constraint --one-pallet"}
 
 # The data folder of a group and palletbench's options for it (k_max as in
 # the pallet planner section of docs/BENCHMARKS.md).
