@@ -31,9 +31,13 @@ const char* JobStateProtoName(v1::JobState state) {
   return s ? JobStateName(*s) : "UNSPECIFIED";
 }
 
-v1::JobKind ToProto(JobKind kind) {
-  return kind == JobKind::kTruss ? v1::JOB_KIND_TRUSS : v1::JOB_KIND_PALLET;
-}
+namespace {
+constexpr EnumPair<JobKind, v1::JobKind> kKinds[] = {{JobKind::kPallet, v1::JOB_KIND_PALLET},
+                                                      {JobKind::kTruss, v1::JOB_KIND_TRUSS},
+                                                      {JobKind::kOrder, v1::JOB_KIND_ORDER}};
+}  // namespace
+
+v1::JobKind ToProto(JobKind kind) { return ToWire(kKinds, kind, v1::JOB_KIND_UNSPECIFIED); }
 
 v1::JobProgress ToProto(const JobProgress& p) {
   v1::JobProgress out;
@@ -85,6 +89,7 @@ v1::Job ToProto(const Job& job) {
     v1::JobRequest request;
     if (request.ParseFromString(job.request)) {
       if (request.has_pallet()) out.set_order_id(request.pallet().order_id());
+      if (request.has_order()) out.set_order_id(request.order().order_id());
     }
   }
   return out;
@@ -140,15 +145,22 @@ std::string NormalizedJobRequest(const v1::JobRequest& request,
                                  const PipelineOptions& defaults) {
   v1::JobRequest n = request;
   n.DiscardUnknownFields();
-  if (n.has_pallet() && n.pallet().has_options()) {
-    v1::PlanOptions* o = n.mutable_pallet()->mutable_options();
+  // Pallet and whole-order jobs: options at their defaults are as if unset.
+  auto clear_plan_defaults = [&](v1::PlanOptions* o) {
     ClearDefaults(o, BeamSearchOptions(), defaults.beam);
     ClearDefaults(o, PipelineOptionTable(), defaults);
     if (o->has_replay()) {
       ClearDefaults(o->mutable_replay(), physics::ReplayOptions(), defaults.replay);
       if (o->replay().ByteSizeLong() == 0) o->clear_replay();
     }
-    if (o->ByteSizeLong() == 0) n.mutable_pallet()->clear_options();
+  };
+  if (n.has_pallet() && n.pallet().has_options()) {
+    clear_plan_defaults(n.mutable_pallet()->mutable_options());
+    if (n.pallet().options().ByteSizeLong() == 0) n.mutable_pallet()->clear_options();
+  }
+  if (n.has_order() && n.order().has_options()) {
+    clear_plan_defaults(n.mutable_order()->mutable_options());
+    if (n.order().options().ByteSizeLong() == 0) n.mutable_order()->clear_options();
   }
   if (n.has_truss()) {
     v1::TrussJobSpec* t = n.mutable_truss();

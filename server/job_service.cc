@@ -161,6 +161,7 @@ grpc::ServerUnaryReactor* JobServiceImpl::SubmitJob(grpc::CallbackServerContext*
       client = request.client_id();  // an admin acts for a client
     }
     if (request.job().has_pallet()) log->order_id = request.job().pallet().order_id();
+    if (request.job().has_order()) log->order_id = request.job().order().order_id();
     ASSIGN_OR_RETURN(const JobKind kind, ValidateJobRequest(request.job(), env_));
     auto job = std::make_shared<NewJob>();
     job->kind = kind;

@@ -39,11 +39,13 @@ class EnvService : public Base {
   }
 
 using PalletBase = v1::PalletService::WithRawCallbackMethod_PlanPallet<
-    v1::PalletService::WithRawCallbackMethod_VerifyPlan<v1::PalletService::Service>>;
+    v1::PalletService::WithRawCallbackMethod_PlanOrder<
+        v1::PalletService::WithRawCallbackMethod_VerifyPlan<v1::PalletService::Service>>>;
 class PalletService final : public EnvService<PalletBase> {
  public:
   using EnvService::EnvService;
   PALLETPLAN_UNARY_METHOD(PlanPallet, v1::PlanPalletRequest, v1::PlanPalletResponse, "planning")
+  PALLETPLAN_UNARY_METHOD(PlanOrder, v1::PlanOrderRequest, v1::PlanOrderResponse, "planning")
   PALLETPLAN_UNARY_METHOD(VerifyPlan, v1::VerifyPlanRequest, v1::VerifyPlanResponse, "replay")
 };
 
@@ -69,7 +71,7 @@ class TrussService final : public EnvService<TrussBase> {
 }  // namespace
 
 absl::Status RegisterServices(const ServiceEnv* env, ServiceRegistry* registry) {
-  // palletplan.v1.PalletService: PlanPallet, VerifyPlan.
+  // palletplan.v1.PalletService: PlanPallet, PlanOrder, VerifyPlan.
   registry->Add(std::make_unique<PalletService>(env), "palletplan.v1.PalletService");
 
   // palletplan.v1.JobService: durable jobs (SQLite store, job workers).

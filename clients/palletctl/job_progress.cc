@@ -20,6 +20,13 @@ bool IsTerminal(v1::JobState s) {
 std::string ProgressText(const v1::JobProgress& p) {
   std::ostringstream out;
   out << (p.phase().empty() ? "-" : p.phase());
+  if (p.pallet() > 0) {
+    out << " pallet " << p.pallet();
+    if (p.pallets_total() > 0) out << " of " << p.pallets_total();
+    out << " (" << p.pallets_done() << " done";
+    if (p.pallets_total() == 0) out << ", lower bound " << p.pallets_lower_bound();
+    out << ")";
+  }
   if (p.k() > 0) out << " k=" << p.k();
   if (p.runs_total() > 0) out << " runs " << p.runs_done() << "/" << p.runs_total();
   if (p.boxes_total() > 0) out << " boxes " << p.boxes_placed() << "/" << p.boxes_total();
@@ -41,6 +48,12 @@ double ProgressFraction(const v1::JobEvent& e) {
   auto share = [](int done, int total) {
     return total > 0 ? std::clamp(static_cast<double>(done) / total, 0.0, 1.0) : 0.0;
   };
+  if (p.pallet() > 0) {
+    // A whole order: its cases planned up to 0.5, then its pallets verified.
+    if (p.phase() == "VERIFYING")
+      return std::min(0.99, 0.5 + 0.49 * share(p.pallets_done(), p.pallets_total()));
+    return 0.5 * share(p.boxes_placed(), p.boxes_total());
+  }
   double f = 0;
   if (p.runs_total() > 0) {
     // The sweep's runs; the running one's boxes move the bar within it.

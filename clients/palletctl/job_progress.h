@@ -14,12 +14,16 @@ std::string StateName(palletplan::v1::JobState state);
 bool IsTerminal(palletplan::v1::JobState state);
 
 // "PLANNING k=6 runs 2/5 boxes 17/40 best 1.234", later
-// "VERIFYING ... replayed 40/40 transport -x 0.25 g directions 2/4".
+// "VERIFYING ... replayed 40/40 transport -x 0.25 g directions 2/4"; a whole
+// order's "PLANNING pallet 2 (1 done, lower bound 3) ..." and "VERIFYING
+// pallet 2 of 3 (1 done) ...".
 std::string ProgressText(const palletplan::v1::JobProgress& progress);
 
 // Share of the work done, 0..1, for the bar: the planner's k sweep up to
 // 0.5, the build's replay (boxes) up to 0.75, the transport test (directions
-// ended) up to 0.99; 1 once SUCCEEDED. It does not go back within a phase.
+// ended) up to 0.99; a whole order: its cases on planned pallets up to 0.5,
+// its pallets verified up to 0.99; 1 once SUCCEEDED. It does not go back
+// within a phase.
 double ProgressFraction(const palletplan::v1::JobEvent& event);
 
 // Prints events to `out`: on a terminal (`tty`) a bar redrawn in place with

@@ -2,9 +2,10 @@
 //
 //   palletctl submit ORDER.json [--wait] [-o PLAN.json] [--key K] [planner flags]
 //       prints the job id alone on its first line; with --wait then follows
-//       the job (a progress bar on a terminal, plain lines otherwise) and, on
-//       success, writes the plan to -o. A truss job file (docs/FORMATS.md: "bins"
-//       and "parts") is submitted as a truss job.
+//       the job (a progress bar on a terminal, plain lines otherwise, with
+//       the pallet a whole order is at) and, on success, writes the plan to
+//       -o. An order is a whole-order job (--one-pallet: a pallet job); a
+//       truss job file (docs/FORMATS.md: "bins" and "parts") a truss job.
 //   palletctl status JOB_ID          prints the state name (QUEUED, RUNNING,
 //                                    SUCCEEDED, FAILED, CANCELLED)
 //   palletctl watch JOB_ID           follows the job until it ends
@@ -35,6 +36,7 @@
 #include "clients/palletctl/plan_flags.h"
 #include "clients/palletctl/summary.h"
 #include "palletplan/v1/jobs.grpc.pb.h"
+#include "api/convert.h"
 #include "api/plan_files.h"
 
 namespace palletplan::palletctl {
@@ -86,7 +88,12 @@ int ExitForFinal(const v1::JobEvent& e) {
 ExitCode ExitForResult(const v1::Job& job, std::string* verdict) {
   std::string reason;
   ExitCode code = kOk;
-  if (job.result().has_pallet()) {
+  if (job.result().has_order()) {
+    const v1::PlanOrderResponse& order = job.result().order();
+    *verdict = v1::Verdict_Name(order.verdict());
+    reason = order.reason();
+    code = ExitCodeForOrder(order);
+  } else if (job.result().has_pallet()) {
     const v1::Plan& plan = job.result().pallet().plan();
     *verdict = v1::Verdict_Name(plan.verification().verdict());
     reason = plan.verification().reason();
@@ -125,11 +132,13 @@ void PrintFinal(const v1::JobEvent& e) {
   }
 }
 
-// Writes the job's result: a pallet plan as a Plan file, a truss plan as its
-// JSON; `path` empty = stdout.
+// Writes the job's result: a whole order's as a PlanOrderResponse file, a
+// pallet plan as a Plan file, a truss plan as its JSON; `path` empty = stdout.
 int WriteResult(const GlobalOptions& global, const v1::Job& job, const std::string& path) {
-  if (job.result().has_pallet()) {
-    const v1::Plan& plan = job.result().pallet().plan();
+  if (job.result().has_order() || job.result().has_pallet()) {
+    const google::protobuf::Message& plan =
+        job.result().has_order() ? static_cast<const google::protobuf::Message&>(job.result().order())
+                                 : job.result().pallet().plan();
     if (path.empty()) {
       std::cout << ToJson(plan) << "\n";
       return kOk;
@@ -192,6 +201,13 @@ bool FollowAndJudge(const GlobalOptions& global, const std::string& id, v1::JobE
     if (done->result().has_pallet()) {
       PrintTransportSummary(std::cout, done->result().pallet().plan().verification());
     }
+    // A whole order: each pallet's verdict and transport lines.
+    const v1::PlanOrderResponse& order = done->result().order();
+    for (int k = 0; k < order.pallets_size(); ++k) {
+      const v1::Verification& v = order.pallets(k).verification();
+      std::cout << "pallet " << k + 1 << ": " << v1::Verdict_Name(v.verdict()) << "\n";
+      PrintTransportSummary(std::cout, v);
+    }
   }
   return true;
 }
@@ -203,13 +219,14 @@ struct SubmitArgs : FileArgs {
   std::string key;
   std::string client;
   PlanFlags flags;
+  OrderFlags order;
 };
 
 constexpr FileCommandText kSubmitText = {
     "submit",
-    "Submit a pallet order (or truss job) as a durable job; prints the job id alone on the first "
-    "line.",
-    "ORDER", "order file (PlanPalletRequest JSON) or truss job file",
+    "Submit a whole order (--one-pallet: one pallet; or a truss job) as a durable job; prints "
+    "the job id alone on the first line.",
+    "ORDER", "order file (PlanOrderRequest JSON) or truss job file",
     "with --wait: write the plan here"};
 
 absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
@@ -225,10 +242,15 @@ absl::StatusOr<v1::JobRequest> ReadJobFile(const SubmitArgs& args) {
     job.mutable_truss()->set_job_json(text.str());
     return job;
   }
-  absl::StatusOr<v1::PlanPalletRequest> order = ReadPlanRequestFile(args.input);
+  absl::StatusOr<v1::PlanOrderRequest> order = ReadOrderRequestFile(args.input);
   if (!order.ok()) return order.status();
   args.flags.ApplyTo(order->mutable_options());
-  *job.mutable_pallet() = *std::move(order);
+  args.order.ApplyTo(&*order);
+  if (args.order.one_pallet()) {
+    *job.mutable_pallet() = PalletRequestOf(*order);
+  } else {
+    *job.mutable_order() = *std::move(order);
+  }
   return job;
 }
 
@@ -410,7 +432,7 @@ int RunList(const GlobalOptions& global, const ListArgs& args) {
   for (const v1::Job& j : jobs) {
     std::cout << std::left << std::setw(18) << j.job_id() << std::setw(11)
               << StateName(j.state()) << std::setw(8)
-              << (j.kind() == v1::JOB_KIND_TRUSS ? "TRUSS" : "PALLET") << std::setw(9)
+              << v1::JobKind_Name(j.kind()).substr(sizeof("JOB_KIND_") - 1) << std::setw(9)
               << j.attempts() << std::setw(22) << FormatTime(j.created_unix_ms()) << j.client_id()
               << "\n";
   }
@@ -434,6 +456,7 @@ Command RegisterSubmitCommand(CLI::App& root, const GlobalOptions& global) {
   sub->add_option("--key", args->key,
                   "idempotency key: resubmitting the same order with it returns the same job");
   sub->add_option("--client", args->client, "client id (default: your address)");
+  args->order.AddTo(sub);
   args->flags.AddTo(sub);
   return Bind(sub, global, args, RunSubmit);
 }

@@ -3,7 +3,7 @@
 // files, without a server. OUT's extension picks the picture: .svg or .png
 // (isometric, front, side and layer views, legend, UNSTABLE marks) or
 // .html (a self-contained three.js page). Several pallet plans give one
-// panel each; a truss plan (palletctl truss -o) gives each bin from the top
+// panel each, as do the pallets of a whole order's plan (palletctl plan -o); a truss plan (palletctl truss -o) gives each bin from the top
 // and the side. --order is the order the plans were made for (a
 // PlanPalletRequest; for a truss plan its job): the legend's case types and
 // the masses of plans from other planners.
@@ -58,10 +58,21 @@ int RunRender(const GlobalOptions& global, const RenderArgs& args) {
     }
     code = WriteTrussPicture(global, args.flags, plan, args.order_path.empty() ? nullptr : &job);
   } else {
-    std::vector<v1::Plan> plans(args.plan_paths.size());
-    for (size_t i = 0; i < plans.size(); ++i) {
-      if (const int read = ReadAnyPlanFile(global, args.plan_paths[i], &plans[i]); read != kOk)
-        return read;
+    // One panel per pallet: a whole order's plan file gives each of its pallets.
+    std::vector<v1::Plan> plans;
+    for (const std::string& path : args.plan_paths) {
+      absl::StatusOr<AnyPlanFile> file = ReadOrderOrPlanFile(path);
+      if (!file.ok())
+        return ReportLocalError(global, "cannot read plan", file.status(), kInvalidInput);
+      if (!file->ignored.empty()) {
+        std::cerr << "palletctl: warning: fields unknown to palletplan ignored: "
+                  << file->ignored << "\n";
+      }
+      if (!file->whole_order) {
+        plans.push_back(std::move(file->plan));
+        continue;
+      }
+      for (v1::Plan& p : *file->order.mutable_pallets()) plans.push_back(std::move(p));
     }
     absl::StatusOr<v1::PlanPalletRequest> order;
     if (!args.order_path.empty()) {
@@ -92,7 +103,9 @@ Command RegisterRenderCommand(CLI::App& root, const GlobalOptions& global) {
       "Draw plan files (no server needed): -o OUT.svg or .png (isometric, front, side and "
       "layer views, legend, UNSTABLE marks; one panel per plan) or OUT.html (an offline 3D "
       "page with a loading-order slider). A truss plan is drawn bin by bin.");
-  sub->add_option("plans", args->plan_paths, "plan files (JSON): pallet plans, or one truss plan")
+  sub->add_option("plans", args->plan_paths,
+                  "plan files (JSON): pallet plans (a whole order's: each pallet), or one truss "
+                  "plan")
       ->required();
   sub->add_option("--order", args->order_path,
                   "the order the plans were made for (for a truss plan: its job)");

@@ -1,0 +1,310 @@
+// app::PlanOrder (app/operations.h): a whole order on pallets, each verified.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <optional>
+#include <thread>
+#include <utility>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
+#include "app/operations.h"
+#include "planner/order_planner.h"
+#include "planner/status.h"
+
+namespace palletplan::app {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// `order` with the quantities of the cases on `plan` (the same case types in
+// the same order, so case_type indices carry over).
+Order CasesOf(const Order& order, const Plan& plan) {
+  Order mine = order;
+  for (CaseType& c : mine.case_types) c.quantity = 0;
+  for (const Placement& p : plan.placements) ++mine.case_types[p.case_type].quantity;
+  return mine;
+}
+
+// The progress of the verification phase, from the verifying threads.
+class VerifyProgress {
+ public:
+  VerifyProgress(const ProgressSink& sink, Progress base) : sink_(sink), base_(std::move(base)) {}
+
+  // A report about pallet `index` (from 0): `edit` fills its own figures
+  // into a copy of the last report of that pallet.
+  template <typename Edit>
+  void Report(int index, Edit&& edit) {
+    if (!sink_) return;
+    absl::MutexLock lock(&mu_);
+    Progress& p = Last(index);
+    edit(p);
+    p.pallets_done = done_;
+    sink_(p);
+  }
+  // Pallet `index` is verified: its last report goes out with the count.
+  void Done(int index) {
+    absl::MutexLock lock(&mu_);
+    ++done_;
+    if (!sink_) return;
+    Progress& p = Last(index);
+    p.pallets_done = done_;
+    sink_(p);
+  }
+  // From now on the order has `total` pallets of which `done` are verified.
+  void Restart(int done, int total) {
+    absl::MutexLock lock(&mu_);
+    done_ = done;
+    base_.pallets_total = total;
+    for (Progress& p : last_) p.pallets_total = total;
+  }
+
+ private:
+  Progress& Last(int index) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mu_) {
+    if (static_cast<size_t>(index) >= last_.size()) last_.resize(index + 1, base_);
+    last_[index].pallet = index + 1;
+    return last_[index];
+  }
+
+  const ProgressSink& sink_;
+  absl::Mutex mu_;
+  Progress base_ ABSL_GUARDED_BY(mu_);
+  std::vector<Progress> last_ ABSL_GUARDED_BY(mu_);  // per pallet
+  int done_ ABSL_GUARDED_BY(mu_) = 0;                // pallets verified
+};
+
+}  // namespace
+
+int64_t VerifiedOrder::cases_placed() const {
+  int64_t n = 0;
+  for (const VerifiedPlan& p : pallets) n += static_cast<int64_t>(p.plan.placements.size());
+  return n;
+}
+
+int64_t VerifiedOrder::cases_unplaced() const {
+  int64_t n = 0;
+  for (const Unplaced& u : unplaced) n += u.quantity;
+  return n;
+}
+
+int VerifiedOrder::stable_pallets() const {
+  return static_cast<int>(std::count_if(pallets.begin(), pallets.end(), [](const VerifiedPlan& p) {
+    return p.report.verdict == Verdict::kStable;
+  }));
+}
+
+int VerifiedOrder::replanned_pallets() const {
+  return static_cast<int>(std::count_if(pallets.begin(), pallets.end(),
+                                        [](const VerifiedPlan& p) { return p.attempts.size() > 1; }));
+}
+
+double VerifiedOrder::utilisation() const {
+  if (pallets.empty()) return 0;
+  double volume = 0;
+  for (const VerifiedPlan& p : pallets)
+    for (const Placement& pl : p.plan.placements) volume += static_cast<double>(pl.box.volume());
+  const double space = static_cast<double>(pallet.length_mm) * pallet.width_mm *
+                       pallet.max_load_height_mm * static_cast<double>(pallets.size());
+  return space > 0 ? volume / space : 0;
+}
+
+Verdict VerifiedOrder::verdict() const {
+  if (pallets.empty()) return Verdict::kNotRun;
+  Verdict v = Verdict::kStable;
+  for (const VerifiedPlan& p : pallets) {
+    if (p.report.verdict == Verdict::kUnstable) return Verdict::kUnstable;
+    if (p.report.verdict == Verdict::kNotRun) v = Verdict::kNotRun;
+  }
+  return v;
+}
+
+std::string VerifiedOrder::verdict_reason() const {
+  const Verdict v = verdict();
+  if (v == Verdict::kStable) return "";
+  if (pallets.empty()) {
+    return stopped != StopReason::kNone
+               ? absl::StrCat("no pallet: planning stopped (", StopReasonName(stopped), ")")
+               : "no pallet: no case of the order can go on one";
+  }
+  for (size_t i = 0; i < pallets.size(); ++i) {
+    const physics::StabilityReport& r = pallets[i].report;
+    if (r.verdict != v) continue;
+    return absl::StrCat("pallet ", i + 1, ": ", VerdictName(r.verdict),
+                        r.reason.empty() ? "" : ": ", r.reason);
+  }
+  return "";
+}
+
+absl::StatusOr<VerifiedOrder> PlanOrder(const Order& order, const PipelineOptions& options,
+                                        int max_pallets, StopToken stop,
+                                        const ProgressSink& progress) {
+  const Clock::time_point start = Clock::now();
+  const StopSource limited = TimeLimited(stop, options.time_limit_s);
+  const StopToken token = limited.token();
+
+  VerifiedOrder out;
+  out.order_id = order.order_id;
+  out.pallet = order.pallet;
+  out.cases_ordered = order.total_boxes();
+  out.not_requested = !options.verify;
+
+  Progress base;
+  base.phase = "PLANNING";
+  base.boxes_total = static_cast<int>(out.cases_ordered);
+  base.pallets_lower_bound = PalletLowerBound(order);
+  base.pallet = 1;
+  if (progress) progress(base);
+  OrderProgressFn on_plan;
+  if (progress) {
+    on_plan = [&](const OrderProgress& op) {
+      Progress p = base;
+      p.pallet = op.pallet;
+      p.pallets_done = op.pallets_done;
+      p.k = op.plan.k;
+      p.iteration = op.plan.iteration;
+      p.boxes_placed = op.cases_placed + op.plan.boxes_placed;
+      p.best_score = op.plan.best_score;
+      p.runs_done = op.plan.runs_done;
+      p.runs_total = op.plan.runs_total;
+      progress(p);
+    };
+  }
+  OrderPlan planned = palletplan::PlanOrder(order, WithRobotConstraint(options, options.beam),
+                                            max_pallets, token, on_plan);
+  out.planning_s = planned.runtime_s;
+  out.lower_bound = planned.lower_bound;
+  out.stopped = planned.stopped;
+  out.unplaced = std::move(planned.unplaced);
+
+  // Pallets `plans`, the order's from index `first`: each its loading order,
+  // then its replay and safety net on its own cases, on `threads` threads;
+  // each result lands at its pallet's index. `left` gets, per case type,
+  // what a stricter re-plan left off them, `reasons` why.
+  const Clock::time_point verify_start = Clock::now();
+  Progress verifying = base;
+  verifying.phase = "VERIFYING";
+  verifying.pallets_total = static_cast<int>(planned.pallets.size());
+  verifying.boxes_placed = static_cast<int>(out.cases_ordered - out.cases_unplaced());
+  VerifyProgress report(progress, verifying);
+  using Verified = absl::StatusOr<std::vector<VerifiedPlan>>;
+  const auto verify = [&](std::vector<Plan> plans, int first, std::vector<int64_t>& left,
+                          std::vector<Unplaced>& reasons) -> Verified {
+    const int n = static_cast<int>(plans.size());
+    const int threads = std::clamp(options.beam.threads > 0
+                                       ? options.beam.threads
+                                       : static_cast<int>(std::thread::hardware_concurrency()),
+                                   1, std::max(1, n));
+    std::vector<Order> mine;
+    for (const Plan& p : plans) mine.push_back(CasesOf(order, p));
+    std::vector<std::optional<absl::StatusOr<VerifiedPlan>>> results(n);
+    std::atomic<int> next{0};
+    auto work = [&] {
+      for (int i; (i = next.fetch_add(1)) < n;) {
+        const int k = first + i;
+        PipelineOptions o = options;
+        if (threads > 1) {  // the pallets share the cores
+          o.beam.threads = 1;
+          o.replay.transport_threads = 1;
+        }
+        const int directions = o.replay.transport_test ? 4 : 0;
+        o.replay.on_box = [&report, k](int done, int total) {
+          report.Report(k, [&](Progress& p) {
+            p.replay_done = done, p.replay_total = total;
+            p.transport_direction.clear(), p.transport_g = 0;
+            p.transport_directions_done = 0, p.transport_directions_total = 0;
+          });
+        };
+        o.replay.on_transport_level = [&report, k, directions](const std::string& direction,
+                                                               double g) {
+          report.Report(k, [&](Progress& p) {
+            p.transport_direction = direction, p.transport_g = g;
+            p.transport_directions_total = directions;
+          });
+        };
+        o.replay.on_transport_direction = [&report, k, directions](const std::string&, int done) {
+          report.Report(k, [&](Progress& p) {
+            p.transport_directions_done = done, p.transport_directions_total = directions;
+          });
+        };
+        const ProgressFn on_replan = [&report, k](const PlanProgress& pp) {
+          report.Report(k, [&](Progress& p) { p.k = pp.k, p.iteration = pp.iteration; });
+        };
+        report.Report(k, [](Progress&) {});
+        ApplyLoadingSequence(plans[i], options.robot);
+        results[i] = VerifyAndReplan(mine[i], std::move(plans[i]), o, token, on_replan);
+        report.Done(k);
+      }
+    };
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (std::thread& t : pool) t.join();
+    std::vector<VerifiedPlan> verified;
+    for (int i = 0; i < n; ++i) {
+      if (!results[i]->ok()) return results[i]->status();
+      VerifiedPlan& v = **results[i];
+      const std::vector<int64_t> off = CasesLeft(mine[i], {v.plan});
+      for (size_t t = 0; t < off.size(); ++t) left[t] += off[t];
+      for (Unplaced& u : v.plan.unplaced) {
+        u.reason = absl::StrCat("left off pallet ", first + i + 1,
+                                " by the replay safety net's re-plan with stricter statics: ",
+                                u.reason);
+        reasons.push_back(std::move(u));
+      }
+      v.plan.unplaced.clear();
+      verified.push_back(std::move(v));
+    }
+    return verified;
+  };
+  const auto any = [](const std::vector<int64_t>& v) {
+    return std::any_of(v.begin(), v.end(), [](int64_t q) { return q > 0; });
+  };
+
+  std::vector<int64_t> left(order.case_types.size(), 0);
+  std::vector<Unplaced> left_reasons;
+  ASSIGN_OR_RETURN(out.pallets, verify(std::move(planned.pallets), 0, left, left_reasons));
+  // What stricter re-plans left off goes back to the planner once, with the
+  // last pallet's cases (it is the least full): the result replaces that
+  // pallet when it holds more cases.
+  if (any(left) && !token.stop_requested()) {
+    const int kept = static_cast<int>(out.pallets.size()) - 1;
+    Order again = CasesOf(order, out.pallets.back().plan);
+    for (size_t t = 0; t < left.size(); ++t) again.case_types[t].quantity += left[t];
+    OrderPlan more = palletplan::PlanOrder(again, WithRobotConstraint(options, options.beam),
+                                           max_pallets > 0 ? max_pallets - kept : 0, token);
+    report.Restart(kept, kept + static_cast<int>(more.pallets.size()));
+    std::vector<int64_t> left_again(left.size(), 0);
+    std::vector<Unplaced> reasons_again;
+    ASSIGN_OR_RETURN(std::vector<VerifiedPlan> round,
+                     verify(std::move(more.pallets), kept, left_again, reasons_again));
+    int64_t before = static_cast<int64_t>(out.pallets.back().plan.placements.size());
+    int64_t after = 0;
+    for (const VerifiedPlan& v : round) after += static_cast<int64_t>(v.plan.placements.size());
+    if (more.stopped == StopReason::kNone && after > before) {
+      out.pallets.pop_back();
+      for (VerifiedPlan& v : round) out.pallets.push_back(std::move(v));
+      left_reasons = std::move(reasons_again);
+      for (Unplaced& u : more.unplaced) left_reasons.push_back(std::move(u));
+    }
+  }
+  for (Unplaced& u : left_reasons) out.unplaced.push_back(std::move(u));
+  out.verification_s = Since(verify_start);
+  const int n = static_cast<int>(out.pallets.size());
+  out.runtime_s = Since(start);
+  if (progress) {
+    Progress done = verifying;
+    done.pallet = n;
+    done.pallets_done = n;
+    done.pallets_total = n;
+    done.boxes_placed = static_cast<int>(out.cases_placed());
+    progress(done);
+  }
+  return out;
+}
+
+}  // namespace palletplan::app
