@@ -7,7 +7,6 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
-#include <set>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -268,6 +267,27 @@ TEST_F(JobServiceTest, IdempotencyComparesNormalisedRequests) {
   v1::PlanPalletRequest other = plain;
   other.mutable_options()->set_k_max(7);
   EXPECT_EQ(DoSubmit(Submit(other, "norm"), &b).error_code(), grpc::StatusCode::ALREADY_EXISTS);
+}
+
+// The same for a whole-order job: options spelling out the defaults are the
+// request without them; another value is another request.
+TEST_F(JobServiceTest, IdempotencyComparesNormalisedOrderRequests) {
+  StartService(FakeWork());
+  v1::SubmitJobRequest plain;
+  *plain.mutable_job()->mutable_order() = ::palletplan::testing::ThreePalletOrder();
+  plain.mutable_job()->mutable_order()->clear_options();
+  plain.set_idempotency_key("order-norm");
+  v1::SubmitJobResponse a, b;
+  ASSERT_TRUE(DoSubmit(plain, &a).ok());
+  v1::SubmitJobRequest spelled = plain;
+  spelled.mutable_job()->mutable_order()->mutable_options()->set_k_max(25);  // the default
+  spelled.mutable_job()->mutable_order()->mutable_options()->set_verify(true);
+  ASSERT_TRUE(DoSubmit(spelled, &b).ok());
+  EXPECT_FALSE(b.created());
+  EXPECT_EQ(a.job().job_id(), b.job().job_id());
+  v1::SubmitJobRequest other = plain;
+  other.mutable_job()->mutable_order()->mutable_options()->set_k_max(7);
+  EXPECT_EQ(DoSubmit(other, &b).error_code(), grpc::StatusCode::ALREADY_EXISTS);
 }
 
 // Issue 20: a cap on concurrent WatchJob streams; over it RESOURCE_EXHAUSTED
