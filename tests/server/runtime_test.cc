@@ -38,6 +38,21 @@ WorkerPool::Task Recording(std::shared_ptr<Outcome> o, std::function<void()> bod
   return t;
 }
 
+// Submits a task for `client` that holds its worker until `gate` opens, and
+// returns once it runs: the tasks submitted next queue behind it whatever
+// their client (the queue takes clients in turn, so without the wait another
+// client's task could run first).
+void SubmitHolding(WorkerPool& pool, const std::string& client, std::shared_ptr<Outcome> o,
+                   std::shared_future<void> gate) {
+  auto started = std::make_shared<std::promise<void>>();
+  std::future<void> running = started->get_future();
+  ASSERT_TRUE(pool.Submit(client, Recording(std::move(o), [gate, started] {
+                            started->set_value();
+                            gate.wait();
+                          })).ok());
+  running.wait();
+}
+
 TEST(WorkerPool, QueuesUpToCapacityThenRefusesAtOnce) {
   WorkerPool pool(/*threads=*/1, /*capacity=*/2, /*per_client=*/2);
   std::promise<void> release;
@@ -62,7 +77,7 @@ TEST(WorkerPool, AQueuedTaskGivesUpAtItsTimeAndAtItsDeadline) {
   std::promise<void> release;
   std::shared_future<void> gate = release.get_future().share();
   auto busy = std::make_shared<Outcome>();
-  ASSERT_TRUE(pool.Submit("a", Recording(busy, [gate] { gate.wait(); })).ok());
+  SubmitHolding(pool, "a", busy, gate);
   auto waits = std::make_shared<Outcome>();
   ASSERT_TRUE(pool.Submit("b", Recording(waits, {}, 50ms)).ok());
   auto late = std::make_shared<Outcome>();
@@ -82,7 +97,7 @@ TEST(WorkerPool, ClientsTakeTurnsAndOneClientCannotFillTheQueue) {
   std::mutex mu;
   std::vector<std::string> order;
   auto busy = std::make_shared<Outcome>();
-  ASSERT_TRUE(pool.Submit("x", Recording(busy, [gate] { gate.wait(); })).ok());
+  SubmitHolding(pool, "x", busy, gate);
   std::vector<std::shared_ptr<Outcome>> all;
   auto add = [&](const std::string& client) {
     auto o = std::make_shared<Outcome>();
@@ -109,9 +124,8 @@ TEST(WorkerPool, CloseRefusesTheQueuedAtOnceAndRunningTasksFinish) {
   std::shared_future<void> gate = release.get_future().share();
   auto running = std::make_shared<Outcome>();
   auto queued = std::make_shared<Outcome>();
-  ASSERT_TRUE(pool.Submit("a", Recording(running, [gate] { gate.wait(); })).ok());
+  SubmitHolding(pool, "a", running, gate);
   ASSERT_TRUE(pool.Submit("b", Recording(queued)).ok());
-  while (pool.running() == 0) std::this_thread::sleep_for(1ms);
   pool.Close();
   EXPECT_EQ(queued->result.get(), "UNAVAILABLE");
   EXPECT_EQ(pool.Submit("c", Recording(std::make_shared<Outcome>())).code(),
